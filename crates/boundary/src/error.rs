@@ -1,0 +1,42 @@
+//! The boundary layer's error type.
+
+use geometry::GeometryError;
+
+/// Invalid boundary input, or a reference integral that failed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum BoundaryError {
+    /// A parameter outside its allowed range.
+    #[error("{name} = {value} is outside the allowed range {range}")]
+    OutOfRange {
+        /// Parameter name as in the dissertation.
+        name: &'static str,
+        /// Rejected value.
+        value: f64,
+        /// Allowed range.
+        range: &'static str,
+    },
+    /// The energy fractions must sum to 3, eq. (3.41).
+    #[error("V_t^2 + V_n^2 + V_tau^2 = {sum}, but eq. (3.41) requires 3")]
+    FractionSum {
+        /// The sum given.
+        sum: f64,
+    },
+    /// B must be symmetric.
+    #[error("B is not symmetric: B{i}{j} != B{j}{i}")]
+    NotSymmetric {
+        /// Row (1-based).
+        i: usize,
+        /// Column (1-based).
+        j: usize,
+    },
+    /// B must be positive semidefinite (a second moment).
+    #[error("B is not positive semidefinite (smallest principal minor {min_minor}); a second moment must be")]
+    NotPositiveSemidefinite {
+        /// Smallest principal minor found.
+        min_minor: f64,
+    },
+    /// A geometry or quadrature error.
+    #[error(transparent)]
+    Geometry(#[from] GeometryError),
+}
