@@ -9,7 +9,12 @@
 //! ```
 
 mod error;
+pub mod flow;
+pub mod model;
 pub mod reference;
 pub mod vibration;
 
 pub use error::BoundaryError;
+pub use flow::FlowState;
+pub use model::{ModelDescription, Term};
+pub use vibration::Vibration;
