@@ -1,1 +1,17 @@
-//! granbc
+//! granbc: kinetic-theory boundary conditions for granular flows at vibrating surfaces.
+//!
+//! This root package re-exports the layers — [`kinetic`] (constitutive closures),
+//! [`geometry`] (boundary geometry and quadrature), [`boundary`] (vibration statistics and
+//! transfer rates) — and owns the figure registry that `cargo xtask figures` regenerates.
+//!
+//! ```
+//! use granbc::boundary::vibration::Vibration;
+//! let v = Vibration::isotropic(1.0).unwrap();
+//! assert!(v.is_isotropic());
+//! ```
+
+pub use boundary;
+pub use geometry;
+pub use kinetic;
+
+pub mod figures;

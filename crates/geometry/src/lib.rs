@@ -10,7 +10,12 @@
 //! assert!((v - 1.0).abs() < 1e-14);
 //! ```
 
+pub mod bumpy;
 mod error;
 pub mod quad;
+pub mod sieve;
+pub mod special;
 
+pub use bumpy::BumpyWall;
 pub use error::GeometryError;
+pub use special::{Cap, CapFunctions};
