@@ -38,7 +38,7 @@
 //! [`SpeciesMesh::contact_measure`]; hot-path form with precomputed nodes:
 //! [`SpeciesMesh::phi_rule`] → [`PhiRule`]). Closed forms: [`SpeciesMesh::constants`]
 //! (`C_1`, `C_2` of (5.37)–(5.38), corrected), [`SpeciesMesh::weighted_moment`], [`moment`].
-//! Brute-force references built on the predicate alone: [`reference`].
+//! Brute-force references built on the predicate alone: [`mod@reference`].
 //!
 //! ```
 //! use geometry::sieve::{Fibre, SieveMesh};
