@@ -1,0 +1,11 @@
+//! Integration tests of the kinetic crate (one binary, modules per topic).
+
+mod common;
+mod cs;
+mod derivatives;
+mod errors;
+mod odes;
+mod perf;
+mod props;
+mod relations;
+mod stress;
