@@ -1,8 +1,11 @@
 //! Foundation figures: reference tables of the cap functions and transfer rates, and the
 //! bumpy-wall energy supply and dissipation against bumpiness.
 
-use super::{Figure, FigureError, Table};
-use geometry::Cap;
+use super::{Figure, FigureError, PlotSpec, Table};
+use boundary::bumpy::BumpyBoundary;
+use boundary::vibration::{Vibration, VibrationStats};
+use boundary::FlowState;
+use geometry::{BumpyWall, Cap};
 use std::f64::consts::PI;
 
 pub(super) fn figures() -> Vec<Figure> {
@@ -13,6 +16,15 @@ pub(super) fn figures() -> Vec<Figure> {
                   and the coefficients of the tensor T (3.25), on a grid of R and theta.",
         compute: cap_functions,
         check: check_cap_functions,
+    },
+    Figure {
+        id: "bumpy_fd_vs_theta",
+        group: "foundation",
+        caption: "Bumpy wall: energy supply F (3.30) and dissipation D (3.31) against the bumpiness theta \
+                  for normal (V_n^2 = 3), tangential (V_t^2 = 3) and isotropic vibration; alpha = 1, \
+                  w^2 = 1, nu = 0.3, lambda = 1, e_w = 0.9, no slip. Per unit rho_p (sigma g)^{3/2}.",
+        compute: bumpy_fd_vs_theta,
+        check: check_bumpy_fd_vs_theta,
     }]
 }
 
@@ -78,6 +90,118 @@ fn check_cap_functions(t: &Table) -> Result<(), FigureError> {
         if (below.i - above.i).abs() > 1e-13 * above.i {
             return Err(fail(format!("I jumps across R = 0 at theta = {theta}: {} vs {}", below.i, above.i)));
         }
+    }
+    Ok(())
+}
+
+const FD_E_W: f64 = 0.9;
+const FD_NU: f64 = 0.3;
+
+fn vibration_cases() -> Result<[(&'static str, Vibration); 3], boundary::BoundaryError> {
+    Ok([
+        ("normal", Vibration::from_statistics(VibrationStats::diagonal(1.0, 0.0, 3.0, 0.0))?),
+        ("tangential", Vibration::from_statistics(VibrationStats::diagonal(1.0, 3.0, 0.0, 0.0))?),
+        ("isotropic", Vibration::isotropic(1.0)?),
+    ])
+}
+
+fn fd_at(theta: f64, vib: Vibration) -> Result<(f64, f64), boundary::BoundaryError> {
+    let wall = BumpyWall::from_theta(theta)?;
+    let b = BumpyBoundary::new(wall, FD_E_W, vib)?;
+    let r = b.rates(&FlowState::at_rest(FD_NU, 1.0), 1.0)?;
+    Ok((r.f, r.d))
+}
+
+fn bumpy_fd_vs_theta() -> Result<Table, FigureError> {
+    let id = "bumpy_fd_vs_theta";
+    let cases = vibration_cases().map_err(|e| FigureError::compute(id, e))?;
+    let n = 40;
+    let mut rows = Vec::new();
+    for i in 0..n {
+        let theta = 0.02 + (PI / 2.0 - 0.02) * i as f64 / (n - 1) as f64;
+        let mut row = vec![theta];
+        for (_, vib) in &cases {
+            let (f, d) = fd_at(theta, *vib).map_err(|e| FigureError::compute(id, e))?;
+            row.push(f);
+            row.push(d);
+        }
+        rows.push(row);
+    }
+    Ok(Table {
+        id,
+        title: "Bumpy wall: energy supply F and dissipation D against bumpiness",
+        equations: "(3.30), (3.31) with (3.32) corrected; default xi-rule",
+        parameters: vec![
+            ("alpha", "1".into()),
+            ("w^2", "1".into()),
+            ("nu", FD_NU.to_string()),
+            ("lambda", "1".into()),
+            ("e_w", FD_E_W.to_string()),
+            ("slip", "0".into()),
+        ],
+        columns: vec!["theta", "F_normal", "D_normal", "F_tangential", "D_tangential", "F_isotropic", "D_isotropic"],
+        rows,
+        // The default xi-rule is accurate to ~1e-10 relative, so 8 digits are stable.
+        significant_digits: 8,
+        zero_floor: 1e-250,
+        plot: Some(PlotSpec {
+            x: 0,
+            ys: vec![
+                (1, "F, normal".into()),
+                (2, "D, normal".into()),
+                (3, "F, tangential".into()),
+                (4, "D, tangential".into()),
+                (5, "F, isotropic".into()),
+                (6, "D, isotropic".into()),
+            ],
+            x_label: "bumpiness theta (rad)".into(),
+            y_label: "F, D / rho_p (sigma g)^(3/2)".into(),
+        }),
+    })
+}
+
+/// Physics of the F, D figure, from the defining integral (3.9) directly:
+/// * isotropic B: k·𝓑·k is constant over the cap, so F and D ∝ ∫dk/sin²θ = 2π/(1 + cos θ);
+/// * θ → 0 (flat wall, k = N): with s = g·N ~ N(0, σ²), σ² = T + V₂², E[s³; s>0] = σ³√(2/π) and
+///   E[Ψ_N | s] = V₂² s/σ², so F → (1+e_w)νλ V₂² σ √(2/π) and D → (1−e_w²)νλ σ³/√(2π);
+///   tangential vibration (V₂ = 0) supplies nothing on a flat wall;
+/// * θ = π/2 (full hemisphere): the integrands depend on (k·e)² only, for e = N or t, and a
+///   hemisphere about N averages (k·t)² as the sphere does, so normal and tangential vibration
+///   of equal energy give the same F and D;
+/// * F ≥ 0 and D > 0 everywhere (k·B·k ≥ 0).
+fn check_bumpy_fd_vs_theta(t: &Table) -> Result<(), FigureError> {
+    let id = "bumpy_fd_vs_theta";
+    let fail = |reason: String| FigureError::Check { figure: id, reason };
+    for row in &t.rows {
+        if row[1..].iter().step_by(2).any(|f| *f < 0.0) || row[2..].iter().step_by(2).any(|d| *d <= 0.0) {
+            return Err(fail(format!("negative F or non-positive D at theta = {}", row[0])));
+        }
+    }
+    let (f0, d0) = (t.rows[0][5] * (1.0 + t.rows[0][0].cos()), t.rows[0][6] * (1.0 + t.rows[0][0].cos()));
+    for row in &t.rows {
+        let c = 1.0 + row[0].cos();
+        // Rule: closed forms are exact here; allow 1e-12 relative for round-off.
+        if (row[5] * c - f0).abs() > 1e-12 * f0 || (row[6] * c - d0).abs() > 1e-12 * d0 {
+            return Err(fail(format!("isotropic F, D not proportional to 1/(1 + cos theta) at theta = {}", row[0])));
+        }
+    }
+    let last = &t.rows[t.rows.len() - 1];
+    if (last[1] - last[3]).abs() > 1e-9 * last[1] || (last[2] - last[4]).abs() > 1e-9 * last[2] {
+        return Err(fail(format!("at theta = pi/2 normal and tangential differ: F {} vs {}, D {} vs {}", last[1], last[3], last[2], last[4])));
+    }
+    let cases = vibration_cases().map_err(|e| FigureError::compute(id, e))?;
+    let theta = 1e-4;
+    let sigma2: f64 = 1.0 + 3.0;
+    let (f_n, d_n) = fd_at(theta, cases[0].1).map_err(|e| FigureError::compute(id, e))?;
+    let (f_t, _) = fd_at(theta, cases[1].1).map_err(|e| FigureError::compute(id, e))?;
+    let f_flat = (1.0 + FD_E_W) * FD_NU * 3.0 * sigma2.sqrt() * (2.0 / PI).sqrt();
+    let d_flat = (1.0 - FD_E_W * FD_E_W) * FD_NU * sigma2.powf(1.5) / (2.0 * PI).sqrt();
+    // The cap corrections are O(θ²) = 1e-8: tolerance 1e-7 relative.
+    if (f_n - f_flat).abs() > 1e-7 * f_flat || (d_n - d_flat).abs() > 1e-7 * d_flat {
+        return Err(fail(format!("flat-wall limit: F = {f_n} (expected {f_flat}), D = {d_n} (expected {d_flat})")));
+    }
+    if f_t > 1e-7 * f_n {
+        return Err(fail(format!("tangential vibration supplies F = {f_t} on a nearly flat wall")));
     }
     Ok(())
 }

@@ -1,11 +1,16 @@
 //! Seeded property tests of the constructors and evaluations (no panics; valid → finite;
-//! invalid → typed error). A small SplitMix64 generator keeps them dependency-free.
+//! invalid → typed error naming the parameter). `proptest` with a fixed-seed ChaCha runner
+//! keeps them deterministic.
 
 use geometry::BumpyWall;
 use geometry::GeometryError;
 use geometry::special::{Cap, R_MAX};
+use proptest::prelude::*;
+use proptest::sample::select;
+use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 
-/// SplitMix64 (Steele, Lea & Flood 2014), seeded.
+/// SplitMix64 (Steele, Lea & Flood 2014), seeded. Kept for the random grid of
+/// `special_quadrature` (an accuracy test, not a bad-input test).
 pub struct SplitMix(pub u64);
 
 impl SplitMix {
@@ -25,46 +30,56 @@ impl SplitMix {
     pub fn below(&mut self, n: u64) -> u64 {
         self.next_u64() % n
     }
-    /// Extreme and random doubles: bounds' neighbours, denormals, ±inf, NaN, any bit pattern.
-    pub fn nasty(&mut self, specials: &[f64]) -> f64 {
-        match self.below(4) {
-            0 => specials[self.below(specials.len() as u64) as usize],
-            1 => f64::from_bits(self.next_u64()),
-            2 => {
-                let s = specials[self.below(specials.len() as u64) as usize];
-                let k = self.below(5) as i64 - 2;
-                f64::from_bits((s.to_bits() as i64).wrapping_add(k) as u64)
-            }
-            _ => self.uniform(-2.0, 2.0) * 10f64.powi(self.below(40) as i32 - 20),
-        }
-    }
 }
 
 const PI2: f64 = std::f64::consts::FRAC_PI_2;
 
-fn specials() -> Vec<f64> {
-    vec![
-        0.0,
-        -0.0,
-        5e-324,
-        -5e-324,
-        1e-300,
-        1e300,
-        -1e300,
-        f64::MIN_POSITIVE,
-        1.0,
-        -1.0,
-        -1.0 + f64::EPSILON / 2.0,
-        -1.0 + 1e-15,
-        PI2,
-        PI2 + 1e-16,
-        f64::MAX,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-        f64::NAN,
-        R_MAX,
-        1e-6,
-        0.5,
+/// Bounds and their neighbours, denormals, ±0, tiny/huge, ±∞, NaN.
+const SPECIALS: [f64; 21] = [
+    0.0,
+    -0.0,
+    5e-324,
+    -5e-324,
+    1e-300,
+    1e300,
+    -1e300,
+    f64::MIN_POSITIVE,
+    1.0,
+    -1.0,
+    -1.0 + f64::EPSILON / 2.0,
+    -1.0 + 1e-15,
+    PI2,
+    PI2 + 1e-16,
+    f64::MAX,
+    f64::INFINITY,
+    f64::NEG_INFINITY,
+    f64::NAN,
+    R_MAX,
+    1e-6,
+    0.5,
+];
+
+/// A runner with `cases` cases and a fixed ChaCha seed: the same inputs on every run.
+fn runner(cases: u32, seed: u8) -> TestRunner {
+    TestRunner::new_with_rng(
+        Config {
+            cases,
+            ..Config::default()
+        },
+        TestRng::from_seed(RngAlgorithm::ChaCha, &[seed; 32]),
+    )
+}
+
+/// Extreme and random doubles, a quarter each: a special value; any bit pattern (every NaN
+/// payload, denormals, ±∞); a special value moved by −2..=2 ulp (both sides of every bound,
+/// −1 ± ulp); a uniform value in (−2, 2) scaled by 10^(−20..19).
+fn nasty() -> impl Strategy<Value = f64> {
+    prop_oneof![
+        select(&SPECIALS[..]),
+        any::<u64>().prop_map(f64::from_bits),
+        (select(&SPECIALS[..]), -2i64..=2)
+            .prop_map(|(s, k)| f64::from_bits((s.to_bits() as i64).wrapping_add(k) as u64)),
+        (-2.0..2.0f64, -20i32..20).prop_map(|(u, e)| u * 10f64.powi(e)),
     ]
 }
 
@@ -78,77 +93,105 @@ fn finite(f: &geometry::CapFunctions) -> bool {
 
 #[test]
 fn cap_and_functions_never_panic() {
-    let sp = specials();
-    let mut rng = SplitMix(42);
-    for _ in 0..20_000 {
-        let theta = rng.nasty(&sp);
-        let r = rng.nasty(&sp);
-        match Cap::new(theta) {
-            Ok(cap) => {
-                assert!(theta > 0.0 && theta <= PI2);
-                match cap.functions(r) {
-                    Ok(f) => {
-                        assert!(r > -1.0 && r <= R_MAX);
-                        assert!(finite(&f), "θ={theta:e} R={r:e}: {f:?}");
-                        // One-signed integrands keep their signs (docs: Q-identities).
-                        assert!(f.i >= 0.0 && f.j <= 0.0 && f.x <= 0.0 && f.y >= 0.0);
-                        assert!(f.t_tan >= 0.0 && f.t_norm >= 0.0);
-                    }
-                    Err(e) => {
-                        assert!(!(r > -1.0 && r <= R_MAX), "R={r:e} rejected");
-                        assert!(matches!(e, GeometryError::OutOfRange { name: "R", .. }));
+    runner(20_000, 42)
+        .run(&(nasty(), nasty()), |(theta, r)| {
+            match Cap::new(theta) {
+                Ok(cap) => {
+                    prop_assert!(theta > 0.0 && theta <= PI2, "θ={theta:e} accepted");
+                    match cap.functions(r) {
+                        Ok(f) => {
+                            prop_assert!(r > -1.0 && r <= R_MAX, "R={r:e} accepted");
+                            prop_assert!(finite(&f), "θ={theta:e} R={r:e}: {f:?}");
+                            // One-signed integrands keep their signs (docs: Q-identities).
+                            prop_assert!(
+                                f.i >= 0.0 && f.j <= 0.0 && f.x <= 0.0 && f.y >= 0.0,
+                                "θ={theta:e} R={r:e}: {f:?}"
+                            );
+                            prop_assert!(f.t_tan >= 0.0 && f.t_norm >= 0.0, "θ={theta:e} R={r:e}: {f:?}");
+                        }
+                        Err(e) => {
+                            prop_assert!(!(r > -1.0 && r <= R_MAX), "R={r:e} rejected");
+                            prop_assert!(
+                                matches!(e, GeometryError::OutOfRange { name: "R", .. }),
+                                "R={r:e}: {e:?}"
+                            );
+                        }
                     }
                 }
+                Err(e) => {
+                    prop_assert!(!(theta > 0.0 && theta <= PI2), "θ={theta:e} rejected");
+                    prop_assert!(
+                        matches!(e, GeometryError::OutOfRange { name: "theta", .. }),
+                        "θ={theta:e}: {e:?}"
+                    );
+                }
             }
-            Err(e) => {
-                assert!(!(theta > 0.0 && theta <= PI2), "θ={theta:e} rejected");
-                assert!(matches!(e, GeometryError::OutOfRange { name: "theta", .. }));
-            }
-        }
-    }
+            Ok(())
+        })
+        .unwrap();
 }
 
 #[test]
 fn bumpy_wall_constructors_never_panic() {
-    let sp = specials();
-    let mut rng = SplitMix(7);
-    for _ in 0..20_000 {
-        let (d, s, sigma) = (rng.nasty(&sp).abs(), rng.nasty(&sp).abs(), rng.nasty(&sp).abs());
-        let (d, s, sigma) = if rng.below(2) == 0 {
-            (d, s, sigma)
-        } else {
-            (1.0, rng.unit(), 1.0)
-        };
-        match BumpyWall::from_spheres(d, s, sigma) {
-            Ok(w) => {
-                let th = w.theta();
-                assert!(th > 0.0 && th <= PI2 && w.sigma_bar_over_sigma().is_finite());
-                assert!(w.cap().functions(0.5).is_ok());
+    // Half the sphere triples are extreme (|nasty|), half the admissible-looking d = σ = 1
+    // with s ∈ [0, 1) (both sides of the flat-wall limit s = √3 − 1).
+    let spheres = prop_oneof![
+        (nasty(), nasty(), nasty()).prop_map(|(d, s, sigma)| (d.abs(), s.abs(), sigma.abs())),
+        (Just(1.0), 0.0..1.0f64, Just(1.0)),
+    ];
+    runner(20_000, 7)
+        .run(&(spheres, nasty(), nasty()), |((d, s, sigma), t, q)| {
+            match BumpyWall::from_spheres(d, s, sigma) {
+                Ok(w) => {
+                    let th = w.theta();
+                    prop_assert!(
+                        th > 0.0 && th <= PI2 && w.sigma_bar_over_sigma().is_finite(),
+                        "d={d:e} s={s:e} σ={sigma:e}: θ={th:e}"
+                    );
+                    prop_assert!(w.cap().functions(0.5).is_ok());
+                }
+                Err(e) => prop_assert!(
+                    matches!(
+                        e,
+                        GeometryError::OutOfRange {
+                            name: "d" | "s" | "sigma" | "theta",
+                            ..
+                        }
+                    ),
+                    "d={d:e} s={s:e} σ={sigma:e}: {e:?}"
+                ),
             }
-            Err(e) => assert!(matches!(e, GeometryError::OutOfRange { .. })),
-        }
-        let t = rng.nasty(&sp);
-        match BumpyWall::from_theta(t) {
-            Ok(w) => {
-                assert_eq!(w.theta(), t);
-                let q = rng.nasty(&sp);
-                match w.with_sigma_bar_ratio(q) {
-                    Ok(w) => assert_eq!(w.sigma_bar_over_sigma(), q),
-                    Err(e) => {
-                        assert!(!(q > 0.5 && q.is_finite()));
-                        assert!(matches!(
-                            e,
-                            GeometryError::OutOfRange {
-                                name: "sigma_bar_over_sigma",
-                                ..
-                            }
-                        ));
+            match BumpyWall::from_theta(t) {
+                Ok(w) => {
+                    prop_assert_eq!(w.theta().to_bits(), t.to_bits());
+                    match w.with_sigma_bar_ratio(q) {
+                        Ok(w) => prop_assert_eq!(w.sigma_bar_over_sigma().to_bits(), q.to_bits()),
+                        Err(e) => {
+                            prop_assert!(!(q > 0.5 && q.is_finite()), "ratio {q:e} rejected");
+                            prop_assert!(
+                                matches!(
+                                    e,
+                                    GeometryError::OutOfRange {
+                                        name: "sigma_bar_over_sigma",
+                                        ..
+                                    }
+                                ),
+                                "ratio {q:e}: {e:?}"
+                            );
+                        }
                     }
                 }
+                Err(e) => {
+                    prop_assert!(!(t > 0.0 && t <= PI2), "θ={t:e} rejected");
+                    prop_assert!(
+                        matches!(e, GeometryError::OutOfRange { name: "theta", .. }),
+                        "θ={t:e}: {e:?}"
+                    );
+                }
             }
-            Err(e) => assert!(matches!(e, GeometryError::OutOfRange { name: "theta", .. })),
-        }
-    }
+            Ok(())
+        })
+        .unwrap();
 }
 
 #[test]
