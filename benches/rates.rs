@@ -39,12 +39,15 @@ fn bumpy(c: &mut Criterion) {
     c.bench_function("bumpy/anisotropic/default", |b| {
         b.iter(|| aniso.rates(black_box(&flow), black_box(1.0)).expect("rates"))
     });
-    let iso = BumpyBoundary::new(wall, 0.9, Vibration::isotropic(1.5).expect("valid")).expect("valid boundary");
+    let iso =
+        BumpyBoundary::new(wall, 0.9, Vibration::isotropic(1.5).expect("valid")).expect("valid boundary");
     c.bench_function("bumpy/isotropic/closed-form", |b| {
         b.iter(|| iso.rates(black_box(&flow), black_box(1.0)).expect("rates"))
     });
     let cap = Cap::new(std::f64::consts::FRAC_PI_6).expect("valid cap");
-    c.bench_function("geometry/cap-functions", |b| b.iter(|| cap.functions(black_box(0.37)).expect("valid")));
+    c.bench_function("geometry/cap-functions", |b| {
+        b.iter(|| cap.functions(black_box(0.37)).expect("valid"))
+    });
 }
 
 fn sieve(c: &mut Criterion) {
@@ -58,15 +61,28 @@ fn sieve(c: &mut Criterion) {
     let species = [SieveSpecies::new(1.0, 0.9).expect("valid species")];
     let aniso = SieveBoundary::new(pass, &species, anisotropic(), DEFAULT_RULE).expect("valid sieve");
     c.bench_function("sieve/anisotropic/can-pass", |b| {
-        b.iter(|| aniso.evaluate(0, black_box(&flow), black_box(1.0)).expect("rates"))
+        b.iter(|| {
+            aniso
+                .evaluate(0, black_box(&flow), black_box(1.0))
+                .expect("rates")
+        })
     });
     let blocked = SieveMesh::new(1.4, 0.8).expect("valid mesh");
     let aniso_b = SieveBoundary::new(blocked, &species, anisotropic(), DEFAULT_RULE).expect("valid sieve");
     c.bench_function("sieve/anisotropic/cannot-pass", |b| {
-        b.iter(|| aniso_b.evaluate(0, black_box(&flow), black_box(1.0)).expect("rates"))
+        b.iter(|| {
+            aniso_b
+                .evaluate(0, black_box(&flow), black_box(1.0))
+                .expect("rates")
+        })
     });
-    let iso = SieveBoundary::new(pass, &species, Vibration::isotropic(1.5).expect("valid"), DEFAULT_RULE)
-        .expect("valid sieve");
+    let iso = SieveBoundary::new(
+        pass,
+        &species,
+        Vibration::isotropic(1.5).expect("valid"),
+        DEFAULT_RULE,
+    )
+    .expect("valid sieve");
     c.bench_function("sieve/isotropic/closed-form", |b| {
         b.iter(|| iso.evaluate(0, black_box(&flow), black_box(1.0)).expect("rates"))
     });

@@ -2,33 +2,37 @@
 //! bumpy-wall energy supply and dissipation against bumpiness.
 
 use super::{Figure, FigureError, PlotSpec, Table};
+use boundary::FlowState;
 use boundary::bumpy::BumpyBoundary;
 use boundary::vibration::{Vibration, VibrationStats};
-use boundary::FlowState;
 use geometry::{BumpyWall, Cap};
 use std::f64::consts::PI;
 
 pub(super) fn figures() -> Vec<Figure> {
-    vec![Figure {
-        id: "cap_functions",
-        group: "foundation",
-        caption: "Cap functions I, J, K, H, X, Y (eqs. (3.20)-(3.22), (3.27), (3.28), (3.32) corrected) \
+    vec![
+        Figure {
+            id: "cap_functions",
+            group: "foundation",
+            caption: "Cap functions I, J, K, H, X, Y (eqs. (3.20)-(3.22), (3.27), (3.28), (3.32) corrected) \
                   and the coefficients of the tensor T (3.25), on a grid of R and theta.",
-        compute: cap_functions,
-        check: check_cap_functions,
-    },
-    Figure {
-        id: "bumpy_fd_vs_theta",
-        group: "foundation",
-        caption: "Bumpy wall: energy supply F (3.30) and dissipation D (3.31) against the bumpiness theta \
+            compute: cap_functions,
+            check: check_cap_functions,
+        },
+        Figure {
+            id: "bumpy_fd_vs_theta",
+            group: "foundation",
+            caption: "Bumpy wall: energy supply F (3.30) and dissipation D (3.31) against the bumpiness theta \
                   for normal (V_n^2 = 3), tangential (V_t^2 = 3) and isotropic vibration; alpha = 1, \
                   w^2 = 1, nu = 0.3, lambda = 1, e_w = 0.9, no slip. Per unit rho_p (sigma g)^{3/2}.",
-        compute: bumpy_fd_vs_theta,
-        check: check_bumpy_fd_vs_theta,
-    }]
+            compute: bumpy_fd_vs_theta,
+            check: check_bumpy_fd_vs_theta,
+        },
+    ]
 }
 
-const CAP_R: [f64; 12] = [-0.999, -0.9, -0.5, -1e-3, -1e-9, 0.0, 1e-9, 1e-3, 0.5, 2.0, 10.0, 1e3];
+const CAP_R: [f64; 12] = [
+    -0.999, -0.9, -0.5, -1e-3, -1e-9, 0.0, 1e-9, 1e-3, 0.5, 2.0, 10.0, 1e3,
+];
 const CAP_THETA: [f64; 5] = [1e-3, PI / 12.0, PI / 6.0, PI / 3.0, PI / 2.0];
 
 fn cap_functions() -> Result<Table, FigureError> {
@@ -64,7 +68,9 @@ fn check_cap_functions(t: &Table) -> Result<(), FigureError> {
     for row in &t.rows {
         let (r, theta) = (row[0], row[1]);
         let cap = Cap::new(theta).map_err(|e| FigureError::compute(id, e))?;
-        let q = cap.functions_by_quadrature(r, 1e-13).map_err(|e| FigureError::compute(id, e))?;
+        let q = cap
+            .functions_by_quadrature(r, 1e-13)
+            .map_err(|e| FigureError::compute(id, e))?;
         let pairs = [
             ("I", row[2], q.i, q.i.abs()),
             ("J", row[3], q.j, q.j.abs()),
@@ -88,7 +94,10 @@ fn check_cap_functions(t: &Table) -> Result<(), FigureError> {
             cap.functions(1e-15).map_err(|e| FigureError::compute(id, e))?,
         );
         if (below.i - above.i).abs() > 1e-13 * above.i {
-            return Err(fail(format!("I jumps across R = 0 at theta = {theta}: {} vs {}", below.i, above.i)));
+            return Err(fail(format!(
+                "I jumps across R = 0 at theta = {theta}: {} vs {}",
+                below.i, above.i
+            )));
         }
     }
     Ok(())
@@ -99,8 +108,14 @@ const FD_NU: f64 = 0.3;
 
 fn vibration_cases() -> Result<[(&'static str, Vibration); 3], boundary::BoundaryError> {
     Ok([
-        ("normal", Vibration::from_statistics(VibrationStats::diagonal(1.0, 0.0, 3.0, 0.0))?),
-        ("tangential", Vibration::from_statistics(VibrationStats::diagonal(1.0, 3.0, 0.0, 0.0))?),
+        (
+            "normal",
+            Vibration::from_statistics(VibrationStats::diagonal(1.0, 0.0, 3.0, 0.0))?,
+        ),
+        (
+            "tangential",
+            Vibration::from_statistics(VibrationStats::diagonal(1.0, 3.0, 0.0, 0.0))?,
+        ),
         ("isotropic", Vibration::isotropic(1.0)?),
     ])
 }
@@ -139,7 +154,15 @@ fn bumpy_fd_vs_theta() -> Result<Table, FigureError> {
             ("e_w", FD_E_W.to_string()),
             ("slip", "0".into()),
         ],
-        columns: vec!["theta", "F_normal", "D_normal", "F_tangential", "D_tangential", "F_isotropic", "D_isotropic"],
+        columns: vec![
+            "theta",
+            "F_normal",
+            "D_normal",
+            "F_tangential",
+            "D_tangential",
+            "F_isotropic",
+            "D_isotropic",
+        ],
         rows,
         // The default xi-rule is accurate to ~1e-10 relative, so 8 digits are stable.
         significant_digits: 8,
@@ -174,20 +197,32 @@ fn check_bumpy_fd_vs_theta(t: &Table) -> Result<(), FigureError> {
     let fail = |reason: String| FigureError::Check { figure: id, reason };
     for row in &t.rows {
         if row[1..].iter().step_by(2).any(|f| *f < 0.0) || row[2..].iter().step_by(2).any(|d| *d <= 0.0) {
-            return Err(fail(format!("negative F or non-positive D at theta = {}", row[0])));
+            return Err(fail(format!(
+                "negative F or non-positive D at theta = {}",
+                row[0]
+            )));
         }
     }
-    let (f0, d0) = (t.rows[0][5] * (1.0 + t.rows[0][0].cos()), t.rows[0][6] * (1.0 + t.rows[0][0].cos()));
+    let (f0, d0) = (
+        t.rows[0][5] * (1.0 + t.rows[0][0].cos()),
+        t.rows[0][6] * (1.0 + t.rows[0][0].cos()),
+    );
     for row in &t.rows {
         let c = 1.0 + row[0].cos();
         // Rule: closed forms are exact here; allow 1e-12 relative for round-off.
         if (row[5] * c - f0).abs() > 1e-12 * f0 || (row[6] * c - d0).abs() > 1e-12 * d0 {
-            return Err(fail(format!("isotropic F, D not proportional to 1/(1 + cos theta) at theta = {}", row[0])));
+            return Err(fail(format!(
+                "isotropic F, D not proportional to 1/(1 + cos theta) at theta = {}",
+                row[0]
+            )));
         }
     }
     let last = &t.rows[t.rows.len() - 1];
     if (last[1] - last[3]).abs() > 1e-9 * last[1] || (last[2] - last[4]).abs() > 1e-9 * last[2] {
-        return Err(fail(format!("at theta = pi/2 normal and tangential differ: F {} vs {}, D {} vs {}", last[1], last[3], last[2], last[4])));
+        return Err(fail(format!(
+            "at theta = pi/2 normal and tangential differ: F {} vs {}, D {} vs {}",
+            last[1], last[3], last[2], last[4]
+        )));
     }
     let cases = vibration_cases().map_err(|e| FigureError::compute(id, e))?;
     let theta = 1e-4;
@@ -198,10 +233,14 @@ fn check_bumpy_fd_vs_theta(t: &Table) -> Result<(), FigureError> {
     let d_flat = (1.0 - FD_E_W * FD_E_W) * FD_NU * sigma2.powf(1.5) / (2.0 * PI).sqrt();
     // The cap corrections are O(θ²) = 1e-8: tolerance 1e-7 relative.
     if (f_n - f_flat).abs() > 1e-7 * f_flat || (d_n - d_flat).abs() > 1e-7 * d_flat {
-        return Err(fail(format!("flat-wall limit: F = {f_n} (expected {f_flat}), D = {d_n} (expected {d_flat})")));
+        return Err(fail(format!(
+            "flat-wall limit: F = {f_n} (expected {f_flat}), D = {d_n} (expected {d_flat})"
+        )));
     }
     if f_t > 1e-7 * f_n {
-        return Err(fail(format!("tangential vibration supplies F = {f_t} on a nearly flat wall")));
+        return Err(fail(format!(
+            "tangential vibration supplies F = {f_t} on a nearly flat wall"
+        )));
     }
     Ok(())
 }

@@ -9,13 +9,19 @@ const ML: f64 = 80.0;
 const MR: f64 = 180.0;
 const MT: f64 = 40.0;
 const MB: f64 = 60.0;
-const COLORS: [&str; 8] = ["#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf"];
+const COLORS: [&str; 8] = [
+    "#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf",
+];
 
 fn nice_ticks(lo: f64, hi: f64) -> Vec<f64> {
     let span = (hi - lo).max(f64::MIN_POSITIVE);
     let raw = span / 6.0;
     let mag = 10f64.powf(raw.log10().floor());
-    let step = [1.0, 2.0, 2.5, 5.0, 10.0].iter().map(|m| m * mag).find(|s| span / s <= 7.0).unwrap_or(10.0 * mag);
+    let step = [1.0, 2.0, 2.5, 5.0, 10.0]
+        .iter()
+        .map(|m| m * mag)
+        .find(|s| span / s <= 7.0)
+        .unwrap_or(10.0 * mag);
     let mut t = (lo / step).ceil() * step;
     let mut v = Vec::new();
     while t <= hi + 1e-9 * step && v.len() < 20 {
@@ -41,30 +47,74 @@ pub fn render(table: &Table, spec: &PlotSpec) -> String {
             }
         }
     }
-    let (xlo, xhi) = xs.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(*x), b.max(*x)));
+    let (xlo, xhi) = xs.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+        (a.min(*x), b.max(*x))
+    });
     if ylo == yhi {
         ylo -= 1.0;
         yhi += 1.0;
     }
     let pad = 0.05 * (yhi - ylo);
-    let (ylo, yhi) = (ylo.min(0.0_f64.max(ylo - pad)) - if ylo < 0.0 { pad } else { 0.0 }, yhi + pad);
+    let (ylo, yhi) = (
+        ylo.min(0.0_f64.max(ylo - pad)) - if ylo < 0.0 { pad } else { 0.0 },
+        yhi + pad,
+    );
     let px = |x: f64| ML + (x - xlo) / (xhi - xlo).max(f64::MIN_POSITIVE) * (W - ML - MR);
     let py = |y: f64| H - MB - (y - ylo) / (yhi - ylo) * (H - MT - MB);
     let mut s = String::new();
-    let _ = writeln!(s, r#"<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{H}" viewBox="0 0 {W} {H}" font-family="sans-serif" font-size="13">"#);
+    let _ = writeln!(
+        s,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{H}" viewBox="0 0 {W} {H}" font-family="sans-serif" font-size="13">"#
+    );
     let _ = writeln!(s, r#"<rect width="100%" height="100%" fill="white"/>"#);
-    let _ = writeln!(s, r#"<text x="{}" y="24" text-anchor="middle" font-size="15">{}</text>"#, (ML + W - MR) / 2.0, esc(table.title));
-    let _ = writeln!(s, r#"<rect x="{ML}" y="{MT}" width="{}" height="{}" fill="none" stroke="black"/>"#, W - ML - MR, H - MT - MB);
+    let _ = writeln!(
+        s,
+        r#"<text x="{}" y="24" text-anchor="middle" font-size="15">{}</text>"#,
+        (ML + W - MR) / 2.0,
+        esc(table.title)
+    );
+    let _ = writeln!(
+        s,
+        r#"<rect x="{ML}" y="{MT}" width="{}" height="{}" fill="none" stroke="black"/>"#,
+        W - ML - MR,
+        H - MT - MB
+    );
     for t in nice_ticks(xlo, xhi) {
         let x = px(t);
-        let _ = writeln!(s, r##"<line x1="{x:.1}" y1="{:.1}" x2="{x:.1}" y2="{:.1}" stroke="#ddd"/><text x="{x:.1}" y="{:.1}" text-anchor="middle">{}</text>"##, MT, H - MB, H - MB + 18.0, fmt_tick(t));
+        let _ = writeln!(
+            s,
+            r##"<line x1="{x:.1}" y1="{:.1}" x2="{x:.1}" y2="{:.1}" stroke="#ddd"/><text x="{x:.1}" y="{:.1}" text-anchor="middle">{}</text>"##,
+            MT,
+            H - MB,
+            H - MB + 18.0,
+            fmt_tick(t)
+        );
     }
     for t in nice_ticks(ylo, yhi) {
         let y = py(t);
-        let _ = writeln!(s, r##"<line x1="{ML}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="#ddd"/><text x="{:.1}" y="{:.1}" text-anchor="end">{}</text>"##, W - MR, ML - 6.0, y + 4.0, fmt_tick(t));
+        let _ = writeln!(
+            s,
+            r##"<line x1="{ML}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="#ddd"/><text x="{:.1}" y="{:.1}" text-anchor="end">{}</text>"##,
+            W - MR,
+            ML - 6.0,
+            y + 4.0,
+            fmt_tick(t)
+        );
     }
-    let _ = writeln!(s, r#"<text x="{}" y="{}" text-anchor="middle">{}</text>"#, (ML + W - MR) / 2.0, H - 18.0, esc(&spec.x_label));
-    let _ = writeln!(s, r#"<text x="20" y="{}" text-anchor="middle" transform="rotate(-90 20 {})">{}</text>"#, (MT + H - MB) / 2.0, (MT + H - MB) / 2.0, esc(&spec.y_label));
+    let _ = writeln!(
+        s,
+        r#"<text x="{}" y="{}" text-anchor="middle">{}</text>"#,
+        (ML + W - MR) / 2.0,
+        H - 18.0,
+        esc(&spec.x_label)
+    );
+    let _ = writeln!(
+        s,
+        r#"<text x="20" y="{}" text-anchor="middle" transform="rotate(-90 20 {})">{}</text>"#,
+        (MT + H - MB) / 2.0,
+        (MT + H - MB) / 2.0,
+        esc(&spec.y_label)
+    );
     for (n, (c, label)) in spec.ys.iter().enumerate() {
         let color = COLORS[n % COLORS.len()];
         let pts: Vec<String> = table
@@ -73,10 +123,26 @@ pub fn render(table: &Table, spec: &PlotSpec) -> String {
             .filter(|r| r[*c].is_finite())
             .map(|r| format!("{:.2},{:.2}", px(r[spec.x]), py(r[*c])))
             .collect();
-        let dash = if n >= COLORS.len() { r#" stroke-dasharray="6 3""# } else { "" };
-        let _ = writeln!(s, r#"<polyline fill="none" stroke="{color}" stroke-width="2"{dash} points="{}"/>"#, pts.join(" "));
+        let dash = if n >= COLORS.len() {
+            r#" stroke-dasharray="6 3""#
+        } else {
+            ""
+        };
+        let _ = writeln!(
+            s,
+            r#"<polyline fill="none" stroke="{color}" stroke-width="2"{dash} points="{}"/>"#,
+            pts.join(" ")
+        );
         let ly = MT + 20.0 + 20.0 * n as f64;
-        let _ = writeln!(s, r#"<line x1="{:.1}" y1="{ly:.1}" x2="{:.1}" y2="{ly:.1}" stroke="{color}" stroke-width="2"/><text x="{:.1}" y="{:.1}">{}</text>"#, W - MR + 12.0, W - MR + 36.0, W - MR + 42.0, ly + 4.0, esc(label));
+        let _ = writeln!(
+            s,
+            r#"<line x1="{:.1}" y1="{ly:.1}" x2="{:.1}" y2="{ly:.1}" stroke="{color}" stroke-width="2"/><text x="{:.1}" y="{:.1}">{}</text>"#,
+            W - MR + 12.0,
+            W - MR + 36.0,
+            W - MR + 42.0,
+            ly + 4.0,
+            esc(label)
+        );
     }
     s.push_str("</svg>\n");
     s

@@ -8,10 +8,12 @@
 //! assert_eq!(v.b()[1][1], 3.0);
 //! ```
 
+pub mod bumpy;
 mod error;
 pub mod flow;
 pub mod model;
 pub mod reference;
+pub mod sieve;
 pub mod vibration;
 
 pub use error::BoundaryError;

@@ -7,7 +7,10 @@ use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
 
 fn runner() -> TestRunner {
     TestRunner::new_with_rng(
-        Config { cases: 2000, ..Config::default() },
+        Config {
+            cases: 2000,
+            ..Config::default()
+        },
         TestRng::from_seed(RngAlgorithm::ChaCha, &[7; 32]),
     )
 }
@@ -38,9 +41,25 @@ fn extreme() -> impl Strategy<Value = f64> {
 fn statistics_constructor_is_total() {
     runner()
         .run(
-            &(extreme(), extreme(), extreme(), extreme(), extreme(), extreme(), extreme()),
+            &(
+                extreme(),
+                extreme(),
+                extreme(),
+                extreme(),
+                extreme(),
+                extreme(),
+                extreme(),
+            ),
             |(alpha, vt2, vn2, vtau2, b12, b13, b23)| {
-                let s = VibrationStats { alpha, vt2, vn2, vtau2, b12, b13, b23 };
+                let s = VibrationStats {
+                    alpha,
+                    vt2,
+                    vn2,
+                    vtau2,
+                    b12,
+                    b13,
+                    b23,
+                };
                 match Vibration::from_statistics(s) {
                     Ok(v) => {
                         prop_assert!(v.b().iter().flatten().all(|x| x.is_finite()));
@@ -70,9 +89,17 @@ fn matrix_and_harmonic_constructors_are_total() {
             if let Ok(v) = Vibration::from_matrix(b) {
                 prop_assert!(v.trace().is_finite() && v.trace() >= 0.0);
             }
-            let axis = |a: f64, p: f64, n: u32| HarmonicAxis { amplitude: a, multiple: n, phase: p };
+            let axis = |a: f64, p: f64, n: u32| HarmonicAxis {
+                amplitude: a,
+                multiple: n,
+                phase: p,
+            };
             let h = Harmonic {
-                axes: [axis(m[0], m[1], 1), axis(m[2], m[3], 2), axis(m[4], m[5], (m[6].abs() as u32) % 3)],
+                axes: [
+                    axis(m[0], m[1], 1),
+                    axis(m[2], m[3], 2),
+                    axis(m[4], m[5], (m[6].abs() as u32) % 3),
+                ],
                 omega: m[6],
                 sigma: m[7],
                 g: m[8],

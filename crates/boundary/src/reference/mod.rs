@@ -3,7 +3,9 @@
 //! These are slow and exact to quadrature tolerance; they exist so that tests, `cargo xtask
 //! verify` and sceptical users can check every closed form against the integral it came from.
 
+pub mod bumpy;
 pub mod gauss;
+pub mod sieve;
 
 use crate::BoundaryError;
 use geometry::quad;

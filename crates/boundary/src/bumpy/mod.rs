@@ -1,0 +1,549 @@
+//! Transfer rates at an impenetrable bumpy wall that vibrates with three-dimensional
+//! anisotropy, Chapter 3: the momentum supply **M** (eq. (3.23)), the energy supply F
+//! (eq. (3.30)) and the dissipation D (eq. (3.31)); and their dimensionless Chapter 4 forms
+//! (eqs. (4.19)–(4.22), in [`incline`]).
+//!
+//! # Units
+//! As [`FlowState`]: velocities in a unit a, T and **B** in a², lengths in σ (σ = 1, so
+//! σ̄ = [`BumpyWall::sigma_bar_over_sigma`]), densities as the solid fraction ν. M is then in
+//! ρ_p a², F and D in ρ_p a³. The shielding factor λ of eq. (3.8) is an input.
+//!
+//! # Formula (as implemented; derivation and evidence in `docs/parts/bumpy.md`)
+//! With b = V₁²cos²ξ + V₃²sin²ξ (3.24), p = T + b, R = (V₂² − b)/p (3.19), the cap
+//! functions t_tan, t_norm, X, Y of [`geometry::special`] at (R, θ), s² = sin²θ,
+//! c_m = √2/(π^{3/2}s²), Π = (1 + e_w)νλ/2 and ⟨·⟩ = ∫₀^{2π}·dξ:
+//!
+//! * M_t = Π{ s²B₁₂/2 + c_m[v_t⟨√p t_tan cos²ξ⟩ + σ̄((⟨√p t_tan cos²ξ⟩ − ⟨√p Y cos²ξ⟩)∂u_t/∂x_N
+//!   − ⟨√p Y cos²ξ⟩ ∂u_N/∂x_t)] + M^c_t }, and M_τ likewise (B₂₃, sin²ξ);
+//! * M_N = Π{ T + V₂² + (s²/2)[(V₁² + V₃²)/2 − V₂²] + c_m[v_N⟨√p t_norm⟩ + σ̄(⟨√p(X + t_norm)⟩
+//!   ∂u_N/∂x_N − ⟨√p Y cos²ξ⟩∂u_t/∂x_t − ⟨√p Y sin²ξ⟩∂u_τ/∂x_τ)] + M^c_N };
+//! * M^c_i = √(2/π) σ A(ν) √T [I_ijk + (2/3)N_iδ_jk] ∂u_k/∂x_j with I_ijk of eq. (3.29);
+//! * F = (1 + e_w)νλ c_m ⟨√p (b t_tan + V₂² t_norm)/2⟩ (identical to eq. (3.30));
+//! * D = (1 − e_w²)νλ (c_m/2) ⟨√p [(T + b) t_tan + (T + V₂²) t_norm]/2⟩ (identical to
+//!   eq. (3.31) with 𝓗 corrected).
+//!
+//! These are the printed (3.23), (3.25), (3.26), (3.29)–(3.31) with (1 + e_w)/2 kept on every
+//! component of **M** (as (4.19) does), (3.26) and (3.32) corrected, and F, D written with the
+//! positive combinations t_tan, t_norm so that no cancellation occurs for weak vibration
+//! (B ≪ T) — nothing divides by α or by R.
+//!
+//! # Regime
+//! Exact for the zero-slip, zero-gradient vibration term of **M** (any B); first order in the
+//! slip v, in σ̄∇u and in the off-diagonal B₁₂, B₁₃, B₂₃ otherwise (B₁₃ does not enter **M**;
+//! B₁₂, B₁₃, B₂₃ enter F and D at second order, which is neglected, as is the
+//! velocity-gradient correction to F and D).
+
+pub mod incline;
+
+use crate::{BoundaryError, FlowState, ModelDescription, Term, Vibration};
+use geometry::quad::{Preset, Quadrature, Rule};
+use geometry::{BumpyWall, Cap, CapFunctions};
+use kinetic::JenkinsRichman;
+use std::f64::consts::PI;
+
+/// √2/π^{3/2}, the constant of eqs. (3.23), (3.30).
+const SQRT2_OVER_PI32: f64 = 0.253_974_543_736_964_3;
+/// √(2/π).
+const SQRT_2_OVER_PI: f64 = 0.797_884_560_802_865_4;
+
+/// Gauss–Legendre order over ξ ∈ [0, π/2] of [`Preset::Default`]: the smallest order whose
+/// largest relative error on the verification grid is below 1e-10 (measured by
+/// `reference::bumpy::xi_convergence`, see `docs/parts/bumpy.md`).
+pub const DEFAULT_XI_ORDER: usize = 10;
+/// Gauss–Legendre order over ξ ∈ [0, π/2] of [`Preset::Fast`] (≤ 1e-6 on the grid).
+pub const FAST_XI_ORDER: usize = 6;
+
+/// Largest accepted tr **B** (units of T): keeps (T + tr B)^{3/2}·λ within `f64`.
+pub const MAX_TRACE_B: f64 = 1e150;
+/// Smallest accepted bumpiness θ: below it sin⁴θ (the size of t_tan) underflows while the
+/// 1/sin²θ of eq. (3.23) does not.
+pub const MIN_THETA: f64 = 1e-60;
+/// Largest accepted shielding factor λ.
+pub const MAX_LAMBDA: f64 = 1e50;
+
+/// The transfer rates at one boundary point: **M** (t, N, τ), F and D.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Rates {
+    /// Momentum supply **M**, eq. (3.23), components (t, N, τ), units ρ_p a².
+    pub m: [f64; 3],
+    /// Energy supply F, eq. (3.30), units ρ_p a³.
+    pub f: f64,
+    /// Energy dissipation D, eq. (3.31), units ρ_p a³.
+    pub d: f64,
+}
+
+/// How the ξ-integrals are evaluated; chosen at construction from **B** and the rule.
+#[derive(Debug, Clone)]
+enum XiMethod {
+    /// B = βI (including B = 0): R ≡ 0, cap functions precomputed.
+    Isotropic { beta: f64, cf: CapFunctions },
+    /// V₁² = V₃²: b and R independent of ξ; one cap-function call per evaluation.
+    Axisymmetric,
+    /// Gauss–Legendre on [0, π/2] with nodes u = cos²ξ and weights ×4 (ξ-symmetry).
+    Legendre { order: usize, u: Vec<f64>, w: Vec<f64> },
+    /// Adaptive G7/K15 on [0, π/2], one integral per ξ-sum.
+    Adaptive(Quadrature),
+}
+
+/// The ξ-integrals ⟨·⟩ = ∫₀^{2π} dξ that all rates are built from (module docs), with
+/// p = T + b, b of eq. (3.24) and the cap functions at R(ξ) of eq. (3.19).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct XiSums {
+    /// ⟨√p t_tan cos²ξ⟩
+    pub a1: f64,
+    /// ⟨√p t_norm⟩
+    pub a2: f64,
+    /// ⟨√p t_tan sin²ξ⟩
+    pub a3: f64,
+    /// ⟨√p X⟩
+    pub x0: f64,
+    /// ⟨√p Y cos²ξ⟩
+    pub y1: f64,
+    /// ⟨√p Y sin²ξ⟩
+    pub y3: f64,
+    /// ⟨√p (b t_tan + V₂² t_norm)/2⟩ (F)
+    pub f: f64,
+    /// ⟨√p ((T + b) t_tan + (T + V₂²) t_norm)/2⟩ (D)
+    pub d: f64,
+}
+
+impl XiSums {
+    /// Adds `w` times the integrands at u = cos²ξ.
+    #[inline]
+    fn add(&mut self, w: f64, u: f64, t: f64, v2: f64, b: f64, cf: &CapFunctions) {
+        let sp = (t + b).sqrt();
+        let ws = w * sp;
+        self.a1 += ws * cf.t_tan * u;
+        self.a3 += ws * cf.t_tan * (1.0 - u);
+        self.a2 += ws * cf.t_norm;
+        self.x0 += ws * cf.x;
+        self.y1 += ws * cf.y * u;
+        self.y3 += ws * cf.y * (1.0 - u);
+        self.f += ws * 0.5 * (b * cf.t_tan + v2 * cf.t_norm);
+        self.d += ws * 0.5 * ((t + b) * cf.t_tan + (t + v2) * cf.t_norm);
+    }
+
+    fn component(&self, i: usize) -> f64 {
+        [
+            self.a1, self.a2, self.a3, self.x0, self.y1, self.y3, self.f, self.d,
+        ][i]
+    }
+}
+
+/// An assembled bumpy-wall boundary: geometry, e_w, vibration and the ξ-rule, validated once.
+///
+/// ```
+/// use boundary::{bumpy::BumpyBoundary, FlowState, Vibration};
+/// use geometry::BumpyWall;
+/// let wall = BumpyWall::from_theta(std::f64::consts::FRAC_PI_6).unwrap();
+/// let bc = BumpyBoundary::new(wall, 0.9, Vibration::isotropic(1.0).unwrap()).unwrap();
+/// let r = bc.rates(&FlowState::at_rest(0.3, 2.0), 1.0).unwrap();
+/// // Isotropic B, no slip: M_N = (1+e_w)/2 νλ (T + V²), eq. (3.23).
+/// assert!((r.m[1] - 0.95 * 0.3 * 3.0).abs() < 1e-14);
+/// ```
+#[derive(Debug, Clone)]
+pub struct BumpyBoundary {
+    wall: BumpyWall,
+    cap: Cap,
+    e_w: f64,
+    vib: Vibration,
+    closure: JenkinsRichman,
+    rule: Rule,
+    method: XiMethod,
+    s2: f64,
+    sigma_bar: f64,
+}
+
+fn out_of_range(name: &'static str, value: f64, range: &'static str) -> BoundaryError {
+    BoundaryError::OutOfRange { name, value, range }
+}
+
+impl BumpyBoundary {
+    /// A bumpy wall with restitution `e_w` and vibration `vibration`, the default ξ-rule
+    /// ([`Preset::Default`]) and the default closure (ν_m = 0.65) for A(ν) of eq. (3.12).
+    ///
+    /// # Domain
+    /// `e_w` ∈ (0, 1]; θ ≥ [`MIN_THETA`]; tr **B** ≤ [`MAX_TRACE_B`]. Otherwise
+    /// [`BoundaryError::OutOfRange`].
+    pub fn new(wall: BumpyWall, e_w: f64, vibration: Vibration) -> Result<Self, BoundaryError> {
+        Self::with_rule(wall, e_w, vibration, xi_rule(Preset::Default))
+    }
+
+    /// As [`BumpyBoundary::new`] with the ξ-rule of a named preset (Fast: GL order
+    /// [`FAST_XI_ORDER`], Default: [`DEFAULT_XI_ORDER`], Accurate: adaptive to 1e-13).
+    pub fn with_preset(
+        wall: BumpyWall,
+        e_w: f64,
+        vibration: Vibration,
+        preset: Preset,
+    ) -> Result<Self, BoundaryError> {
+        Self::with_rule(wall, e_w, vibration, xi_rule(preset))
+    }
+
+    /// As [`BumpyBoundary::new`] with an explicit quadrature rule for the ξ-integral over
+    /// [0, π/2] (the integrands are even under ξ → −ξ and ξ → π − ξ). The rule is used only
+    /// when **B** is neither isotropic nor axisymmetric about N (V₁² = V₃²).
+    pub fn with_rule(
+        wall: BumpyWall,
+        e_w: f64,
+        vibration: Vibration,
+        rule: Rule,
+    ) -> Result<Self, BoundaryError> {
+        if !(e_w.is_finite() && e_w > 0.0 && e_w <= 1.0) {
+            return Err(out_of_range("e_w", e_w, "(0, 1]"));
+        }
+        let theta = wall.theta();
+        if theta.is_nan() || theta < MIN_THETA {
+            return Err(out_of_range("theta", theta, "[1e-60, pi/2]"));
+        }
+        let tr = vibration.trace();
+        if tr.is_nan() || tr > MAX_TRACE_B {
+            return Err(out_of_range("tr B", tr, "[0, 1e150]"));
+        }
+        let cap = wall.cap();
+        let b = vibration.b();
+        let method = if vibration.is_isotropic() {
+            XiMethod::Isotropic {
+                beta: b[0][0],
+                cf: cap.functions(0.0)?,
+            }
+        } else if b[0][0] == b[2][2] {
+            XiMethod::Axisymmetric
+        } else {
+            match Quadrature::new(rule)? {
+                Quadrature::GaussLegendre(gl) => {
+                    let q = PI / 4.0;
+                    let (u, w) = gl
+                        .nodes()
+                        .iter()
+                        .zip(gl.weights())
+                        .map(|(x, wt)| {
+                            let xi = q * (1.0 + x);
+                            let c = xi.cos();
+                            // ×4 for the four quarter periods.
+                            (c * c, 4.0 * q * wt)
+                        })
+                        .unzip();
+                    XiMethod::Legendre {
+                        order: gl.order(),
+                        u,
+                        w,
+                    }
+                }
+                q @ Quadrature::Adaptive { .. } => XiMethod::Adaptive(q),
+            }
+        };
+        Ok(Self {
+            s2: cap.sin2_theta(),
+            sigma_bar: wall.sigma_bar_over_sigma(),
+            cap,
+            wall,
+            e_w,
+            vib: vibration,
+            closure: JenkinsRichman::default(),
+            rule,
+            method,
+        })
+    }
+
+    /// Replaces the closure that supplies A(ν) of eq. (3.12) (for the M^c term).
+    pub fn with_closure(mut self, closure: JenkinsRichman) -> Self {
+        self.closure = closure;
+        self
+    }
+
+    /// The wall geometry.
+    pub fn wall(&self) -> &BumpyWall {
+        &self.wall
+    }
+
+    /// The wall restitution e_w.
+    pub fn e_w(&self) -> f64 {
+        self.e_w
+    }
+
+    /// The vibration **B**.
+    pub fn vibration(&self) -> &Vibration {
+        &self.vib
+    }
+
+    /// The ξ-rule given at construction (used only for anisotropic, non-axisymmetric **B**).
+    pub fn rule(&self) -> Rule {
+        self.rule
+    }
+
+    /// The ξ-integrals at temperature `t` with this boundary's ξ-method.
+    ///
+    /// # Domain
+    /// `t` finite, 0 < t ≤ 1e150 ([`BoundaryError::OutOfRange`]); R ≤ [`geometry::special::R_MAX`].
+    pub fn xi_sums(&self, t: f64) -> Result<XiSums, BoundaryError> {
+        if !(t.is_finite() && t > 0.0 && t <= 1e150) {
+            return Err(out_of_range("T", t, "(0, 1e150]"));
+        }
+        let b = self.vib.b();
+        let (v1, v2, v3) = (b[0][0], b[1][1], b[2][2]);
+        let mut s = XiSums::default();
+        match &self.method {
+            XiMethod::Isotropic { beta, cf } => {
+                // ⟨cos²ξ⟩ = 2π·½, ⟨1⟩ = 2π.
+                s.add(2.0 * PI, 0.5, t, *beta, *beta, cf);
+            }
+            XiMethod::Axisymmetric => {
+                let r = (v2 - v1) / (t + v1);
+                let cf = self.cap.functions(r)?;
+                s.add(2.0 * PI, 0.5, t, v2, v1, &cf);
+            }
+            XiMethod::Legendre { u, w, .. } => {
+                for (&u, &w) in u.iter().zip(w) {
+                    let bb = v1 * u + v3 * (1.0 - u);
+                    let cf = self.cap.functions((v2 - bb) / (t + bb))?;
+                    s.add(w, u, t, v2, bb, &cf);
+                }
+            }
+            XiMethod::Adaptive(q) => {
+                let mut out = [0.0; 8];
+                for (i, o) in out.iter_mut().enumerate() {
+                    let mut fail = None;
+                    let val = q.integrate(0.0, PI / 2.0, |xi| {
+                        let c = xi.cos();
+                        let u = c * c;
+                        let bb = v1 * u + v3 * (1.0 - u);
+                        match self.cap.functions((v2 - bb) / (t + bb)) {
+                            Ok(cf) => {
+                                let mut one = XiSums::default();
+                                one.add(4.0, u, t, v2, bb, &cf);
+                                one.component(i)
+                            }
+                            Err(e) => {
+                                fail = Some(e);
+                                0.0
+                            }
+                        }
+                    });
+                    if let Some(e) = fail {
+                        return Err(e.into());
+                    }
+                    *o = val?;
+                }
+                s = XiSums {
+                    a1: out[0],
+                    a2: out[1],
+                    a3: out[2],
+                    x0: out[3],
+                    y1: out[4],
+                    y3: out[5],
+                    f: out[6],
+                    d: out[7],
+                };
+            }
+        }
+        Ok(s)
+    }
+
+    /// The normal vibration bracket of eq. (3.23): T + V₂² + (s²/2)[(V₁² + V₃²)/2 − V₂²] (exact
+    /// for any **B** at zero slip); M_N = (1 + e_w)νλ/2 times this without slip or gradient.
+    pub(crate) fn normal_bracket(&self, t: f64) -> f64 {
+        let b = self.vib.b();
+        t + b[1][1] + 0.5 * self.s2 * (0.5 * (b[0][0] + b[2][2]) - b[1][1])
+    }
+
+    /// c_m = √2/(π^{3/2} sin²θ).
+    pub(crate) fn c_m(&self) -> f64 {
+        SQRT2_OVER_PI32 / self.s2
+    }
+
+    /// sin²θ.
+    pub(crate) fn s2(&self) -> f64 {
+        self.s2
+    }
+
+    /// σ̄/σ.
+    pub(crate) fn sigma_bar(&self) -> f64 {
+        self.sigma_bar
+    }
+
+    /// **M**, F and D at the flow state `flow` with shielding factor `lambda`, eqs. (3.23),
+    /// (3.30), (3.31) (as corrected, see the module docs). Terms the state does not need (no
+    /// slip, no velocity gradient) are skipped.
+    ///
+    /// # Domain
+    /// `flow` valid ([`FlowState::validate`]); λ ∈ [0, [`MAX_LAMBDA`]]; with a velocity
+    /// gradient, ν < ν_m of the closure (A(ν) of eq. (3.12)). R of eq. (3.19) must not exceed
+    /// [`geometry::special::R_MAX`] (T ≳ 1e-200·V₂²), else [`BoundaryError::Geometry`].
+    pub fn rates(&self, flow: &FlowState, lambda: f64) -> Result<Rates, BoundaryError> {
+        flow.validate()?;
+        if !(lambda.is_finite() && (0.0..=MAX_LAMBDA).contains(&lambda)) {
+            return Err(out_of_range("lambda", lambda, "[0, 1e50]"));
+        }
+        let t = flow.temperature;
+        let b = self.vib.b();
+        let s = self.xi_sums(t)?;
+        let c_m = self.c_m();
+        let s2 = self.s2;
+        let v = flow.slip;
+        let mut m = [
+            0.5 * s2 * b[0][1] + c_m * v[0] * s.a1,
+            self.normal_bracket(t) + c_m * v[1] * s.a2,
+            0.5 * s2 * b[1][2] + c_m * v[2] * s.a3,
+        ];
+        if let Some(g) = flow.grad_u.filter(|_| flow.has_gradient()) {
+            let sb = self.sigma_bar;
+            // Taylor term about x + σ̄N, ∂u_k/∂x_j (𝔗_ijk + 𝔗_ik N_j), eqs. (3.25), (3.26).
+            m[0] += c_m * sb * ((s.a1 - s.y1) * g[0][1] - s.y1 * g[1][0]);
+            m[1] += c_m * sb * ((s.x0 + s.a2) * g[1][1] - s.y1 * g[0][0] - s.y3 * g[2][2]);
+            m[2] += c_m * sb * ((s.a3 - s.y3) * g[2][1] - s.y3 * g[1][2]);
+            // M^c: √(2/π) σ A √T [I_ijk + (2/3) N_i δ_jk] ∂u_k/∂x_j, eqs. (3.17), (3.29).
+            let co = self
+                .closure
+                .eval(flow.nu)
+                .map_err(|_| out_of_range("nu", flow.nu, "[0, nu_m) of the closure"))?;
+            // νA = (ν/G)(G·A) stays finite at ν = 0; the Π below carries ν, so divide it out
+            // by working with νA and a Π without ν.
+            let nu_a = co.g_a().value / co.g0().value;
+            let kc = SQRT_2_OVER_PI * nu_a * t.sqrt();
+            let div = g[0][0] + g[1][1] + g[2][2];
+            let mc = [
+                -0.5 * s2 * (g[0][1] + g[1][0]),
+                (s2 - 2.0) * g[1][1] - 0.5 * s2 * (g[0][0] + g[2][2]) + 2.0 / 3.0 * div,
+                -0.5 * s2 * (g[2][1] + g[1][2]),
+            ];
+            let pre_no_nu = 0.5 * (1.0 + self.e_w) * lambda;
+            let pre = pre_no_nu * flow.nu;
+            let mut out = [0.0; 3];
+            for i in 0..3 {
+                out[i] = pre * m[i] + pre_no_nu * kc * mc[i];
+            }
+            return self.finish(out, &s, flow.nu, lambda);
+        }
+        let pre = 0.5 * (1.0 + self.e_w) * flow.nu * lambda;
+        self.finish([pre * m[0], pre * m[1], pre * m[2]], &s, flow.nu, lambda)
+    }
+
+    fn finish(&self, m: [f64; 3], s: &XiSums, nu: f64, lambda: f64) -> Result<Rates, BoundaryError> {
+        let c_m = self.c_m();
+        let f = (1.0 + self.e_w) * nu * lambda * c_m * s.f;
+        let d = (1.0 - self.e_w * self.e_w) * nu * lambda * 0.5 * c_m * s.d;
+        Ok(Rates { m, f, d })
+    }
+
+    fn xi_method_text(&self) -> String {
+        match &self.method {
+            XiMethod::Isotropic { .. } => "closed form (isotropic B: R = 0, no xi-quadrature)".into(),
+            XiMethod::Axisymmetric => "closed form (V1^2 = V3^2: R independent of xi)".into(),
+            XiMethod::Legendre { order, .. } => {
+                format!("Gauss-Legendre n = {order} over xi in [0, pi/2], x4 by symmetry")
+            }
+            XiMethod::Adaptive(Quadrature::Adaptive { rel_tol, abs_tol, .. }) => {
+                format!("adaptive G7/K15 over xi in [0, pi/2] (rel {rel_tol:e}, abs {abs_tol:e}), x4")
+            }
+            XiMethod::Adaptive(_) => "adaptive over xi".into(),
+        }
+    }
+
+    /// What [`BumpyBoundary::rates`] evaluates for any flow state: every term, with gradient
+    /// and slip terms marked as evaluated only when the state carries them.
+    pub fn describe(&self) -> ModelDescription {
+        self.describe_impl(None)
+    }
+
+    /// What [`BumpyBoundary::rates`] evaluates for this flow state.
+    pub fn describe_for(&self, flow: &FlowState) -> ModelDescription {
+        self.describe_impl(Some(flow))
+    }
+
+    fn describe_impl(&self, flow: Option<&FlowState>) -> ModelDescription {
+        let xi = self.xi_method_text();
+        let b = self.vib.b();
+        let mut terms = vec![Term {
+            name: "normal stress and vibration term of M",
+            equation: "eq. (3.23)",
+            method: "closed form (exact for any B at zero slip)".into(),
+        }];
+        let mut omitted = Vec::new();
+        if b[0][1] != 0.0 || b[1][2] != 0.0 {
+            terms.push(Term {
+                name: "tangential vibration term of M (B12, B23)",
+                equation: "eq. (3.23)",
+                method: "closed form".into(),
+            });
+        } else {
+            omitted.push(("tangential vibration term of M", "B12 = B23 = 0"));
+        }
+        if b[0][2] != 0.0 {
+            omitted.push(("B13", "does not enter M (3.23); second order in F, D"));
+        }
+        let slip = flow.is_none_or(|f| f.slip.iter().any(|v| *v != 0.0));
+        if slip {
+            terms.push(Term {
+                name: "slip term of M",
+                equation: "eqs. (3.23), (3.25)",
+                method: format!("{xi}{}", if flow.is_none() { "; only when v != 0" } else { "" }),
+            });
+        } else {
+            omitted.push(("slip term of M", "v = 0"));
+        }
+        let grad = flow.is_none_or(FlowState::has_gradient);
+        if grad {
+            let when = if flow.is_none() {
+                "; only when grad u != 0"
+            } else {
+                ""
+            };
+            terms.push(Term {
+                name: "velocity-gradient Taylor term of M",
+                equation: "eqs. (3.23), (3.25), (3.26)",
+                method: format!("{xi}{when}"),
+            });
+            terms.push(Term {
+                name: "corrected-Maxwellian term M^c",
+                equation: "eqs. (3.12), (3.17), (3.29)",
+                method: format!("closed form, A(nu) from kinetic{when}"),
+            });
+        } else {
+            omitted.push(("velocity-gradient terms of M", "grad u = 0"));
+        }
+        if self.vib.trace() > 0.0 {
+            terms.push(Term {
+                name: "energy supply F",
+                equation: "eq. (3.30)",
+                method: xi.clone(),
+            });
+        } else {
+            omitted.push(("energy supply F", "B = 0 (F = 0 exactly)"));
+        }
+        if self.e_w < 1.0 {
+            terms.push(Term {
+                name: "energy dissipation D",
+                equation: "eqs. (3.31), (3.32) corrected",
+                method: xi,
+            });
+        } else {
+            omitted.push(("energy dissipation D", "e_w = 1 (D = 0 exactly)"));
+        }
+        ModelDescription {
+            boundary: format!(
+                "bumpy wall, theta = {:.4}, sigma_bar/sigma = {:.4}, e_w = {}",
+                self.wall.theta(),
+                self.sigma_bar,
+                self.e_w
+            ),
+            terms,
+            omitted,
+        }
+    }
+}
+
+/// The ξ-rule of a preset: GL orders measured on the verification grid.
+pub fn xi_rule(preset: Preset) -> Rule {
+    match preset {
+        Preset::Fast => Rule::GaussLegendre { order: FAST_XI_ORDER },
+        Preset::Default => Rule::GaussLegendre {
+            order: DEFAULT_XI_ORDER,
+        },
+        Preset::Accurate => Rule::Adaptive {
+            abs_tol: 0.0,
+            rel_tol: 1e-13,
+            max_intervals: 200,
+        },
+    }
+}

@@ -1,0 +1,7 @@
+//! Sieve transfer rates (Chapters 5–6) against their defining integrals.
+
+mod agreement;
+mod errata;
+mod monosized;
+mod props;
+mod timing;
