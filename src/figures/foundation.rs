@@ -4,7 +4,10 @@
 use super::{Figure, FigureError, PlotSpec, Table};
 use boundary::FlowState;
 use boundary::bumpy::BumpyBoundary;
+use boundary::reference;
+use boundary::sieve::{DEFAULT_RULE, SieveBoundary, SieveSpecies};
 use boundary::vibration::{Vibration, VibrationStats};
+use geometry::sieve::SieveMesh;
 use geometry::{BumpyWall, Cap};
 use std::f64::consts::PI;
 
@@ -26,6 +29,16 @@ pub(super) fn figures() -> Vec<Figure> {
                   w^2 = 1, nu = 0.3, lambda = 1, e_w = 0.9, no slip. Per unit rho_p (sigma g)^{3/2}.",
             compute: bumpy_fd_vs_theta,
             check: check_bumpy_fd_vs_theta,
+        },
+        Figure {
+            id: "sieve_rates",
+            group: "foundation",
+            caption: "Sieve transfer rates of one species (sigma = 1, e = 0.9, lambda = 1, nu = 0.3, T = 1, at rest) \
+                  for a mesh it can pass, one it cannot (S_tau < sigma < S_t) and one finer than it in both \
+                  directions, under no, isotropic, vertical and anisotropic vibration. Eqs. (5.20), (5.27), \
+                  (5.30)-(5.39), (5.44), (5.49)-(5.51) as corrected, normalised by the defining integral (5.18).",
+            compute: sieve_rates,
+            check: check_sieve_rates,
         },
     ]
 }
@@ -241,6 +254,125 @@ fn check_bumpy_fd_vs_theta(t: &Table) -> Result<(), FigureError> {
         return Err(fail(format!(
             "tangential vibration supplies F = {f_t} on a nearly flat wall"
         )));
+    }
+    Ok(())
+}
+
+const SIEVE_MESHES: [(f64, f64); 3] = [(1.7, 1.25), (1.4, 0.8), (0.8, 0.6)];
+const SIEVE_VIBS: [(f64, [f64; 3]); 4] = [
+    (0.0, [1.0, 1.0, 1.0]),
+    (1.0, [1.0, 1.0, 1.0]),
+    (1.0, [0.0, 3.0, 0.0]),
+    (1.0, [1.8, 0.8, 0.4]),
+];
+
+fn sieve_row(s_t: f64, s_tau: f64, alpha: f64, v2: [f64; 3]) -> Result<Vec<f64>, boundary::BoundaryError> {
+    let vib = Vibration::from_statistics(VibrationStats::diagonal(alpha, v2[0], v2[1], v2[2]))?;
+    let mesh = SieveMesh::new(s_t, s_tau)?;
+    let sb = SieveBoundary::new(mesh, &[SieveSpecies::new(1.0, 0.9)?], vib, DEFAULT_RULE)?;
+    let r = sb.evaluate(0, &FlowState::at_rest(0.3, 1.0), 1.0)?;
+    Ok(vec![
+        s_t,
+        s_tau,
+        alpha,
+        v2[0],
+        v2[1],
+        v2[2],
+        r.mass_flux,
+        r.momentum_transport[1],
+        r.momentum_collisional[1],
+        r.energy_transport,
+        r.energy_supply,
+        r.dissipation,
+    ])
+}
+
+fn sieve_rates() -> Result<Table, FigureError> {
+    let id = "sieve_rates";
+    let mut rows = Vec::new();
+    for (s_t, s_tau) in SIEVE_MESHES {
+        for (alpha, v2) in SIEVE_VIBS {
+            rows.push(sieve_row(s_t, s_tau, alpha, v2).map_err(|e| FigureError::compute(id, e))?);
+        }
+    }
+    Ok(Table {
+        id,
+        title: "Sieve transfer rates of one species at rest",
+        equations: "(5.20), (5.27), (5.30)-(5.39), (5.44), (5.49)-(5.51) corrected; see docs/errata.md",
+        parameters: vec![
+            ("sigma", "1".into()),
+            ("e", "0.9".into()),
+            ("lambda", "1".into()),
+            ("nu", "0.3".into()),
+            ("T", "1".into()),
+            ("phi-rule", "Gauss-Legendre n = 16".into()),
+        ],
+        columns: vec![
+            "S_t", "S_tau", "alpha", "V_t^2", "V_n^2", "V_tau^2", "mdot", "MT_N", "MC_N", "ET", "F", "D",
+        ],
+        rows,
+        // GL16 on the phi-integrals is accurate to ~1e-11 here (docs/verification.md): 8 digits.
+        significant_digits: 8,
+        zero_floor: 1e-250,
+        plot: None,
+    })
+}
+
+/// Each row against the defining integrals (5.19), (5.24), (5.28), (5.42), (5.45), (5.46) by brute
+/// force (direct geometric accessibility test, exact velocity integrals); a species that cannot
+/// pass carries nothing through; no vibration supplies no energy; swapping S_t and S_τ together
+/// with V_t² and V_τ² changes no scalar rate.
+fn check_sieve_rates(t: &Table) -> Result<(), FigureError> {
+    let id = "sieve_rates";
+    let fail = |reason: String| FigureError::Check { figure: id, reason };
+    for row in &t.rows {
+        let (s_t, s_tau, alpha) = (row[0], row[1], row[2]);
+        let a2 = alpha * alpha;
+        let case = reference::sieve::Case {
+            name: format!("S = ({s_t}, {s_tau})"),
+            s_t,
+            s_tau,
+            sigma: 1.0,
+            e: 0.9,
+            lambda: 1.0,
+            flow: FlowState::at_rest(0.3, 1.0),
+            b: [
+                [a2 * row[3], 0.0, 0.0],
+                [0.0, a2 * row[4], 0.0],
+                [0.0, 0.0, a2 * row[5]],
+            ],
+        };
+        let rows = reference::sieve::compare(&case, DEFAULT_RULE).map_err(|e| FigureError::compute(id, e))?;
+        for r in rows {
+            // At rest with diagonal B the closed forms are exact up to the phi-rule (~1e-11);
+            // the reference integrates to 1e-10: allow 1e-8.
+            if r.rel_dev > 1e-8 {
+                return Err(fail(format!(
+                    "{}: {} closed {} vs integral {}",
+                    case.name, r.rate, r.closed, r.reference
+                )));
+            }
+        }
+        let can_pass = s_t > 1.0 && s_tau > 1.0;
+        if !can_pass && (row[6] != 0.0 || row[7] != 0.0 || row[9] != 0.0) {
+            return Err(fail(format!(
+                "{}: a species that cannot pass carries mass or energy",
+                case.name
+            )));
+        }
+        if alpha == 0.0 && row[10] != 0.0 {
+            return Err(fail(format!("{}: F = {} without vibration", case.name, row[10])));
+        }
+        let swapped = sieve_row(s_tau, s_t, alpha, [row[5], row[4], row[3]])
+            .map_err(|e| FigureError::compute(id, e))?;
+        for c in 6..12 {
+            if (swapped[c] - row[c]).abs() > 1e-12 * row[c].abs().max(1e-300) {
+                return Err(fail(format!(
+                    "{}: column {} changes when t and tau swap",
+                    case.name, t.columns[c]
+                )));
+            }
+        }
     }
     Ok(())
 }

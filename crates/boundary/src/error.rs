@@ -36,6 +36,15 @@ pub enum BoundaryError {
         /// Smallest principal minor found.
         min_minor: f64,
     },
+    /// Valid but extreme inputs whose result does not fit in an `f64`: reported, never returned.
+    #[error("{quantity} is not representable as a finite f64 for these (valid but extreme) inputs")]
+    NotRepresentable {
+        /// The quantity that overflowed.
+        quantity: &'static str,
+    },
+    /// A closure (kinetic-layer) error, e.g. A(ν) diverging at ν = 0.
+    #[error(transparent)]
+    Kinetic(#[from] kinetic::KineticError),
     /// A geometry or quadrature error.
     #[error(transparent)]
     Geometry(#[from] GeometryError),

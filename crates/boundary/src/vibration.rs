@@ -375,4 +375,31 @@ mod tests {
             .sum();
         assert!((v.alpha() - (s / 6.0).sqrt()).abs() < 1e-14);
     }
+
+    /// Eq. (3.37) by eliminating t from (3.35)-(3.36): with X₁′ = (X₁ − X₂)/√2 and
+    /// X₂′ = (X₁ + X₂)/√2 the trajectory is X₁′²/(2 sin²(ζ/2)) + X₂′²/(2 cos²(ζ/2)) = 1 (the
+    /// printed form lacks the squares), and in-phase motion (ζ = 0) runs along X₂′, not X₁′.
+    #[test]
+    fn trajectory_ellipse_3_37() {
+        let s2 = std::f64::consts::FRAC_1_SQRT_2;
+        for zeta in [0.3f64, 1.0, 2.0, 2.8] {
+            let (sh, ch) = ((zeta / 2.0).sin(), (zeta / 2.0).cos());
+            let mut printed_max: f64 = 0.0;
+            for k in 0..64 {
+                let wt = 2.0 * std::f64::consts::PI * k as f64 / 64.0;
+                let (x1, x2) = ((wt + zeta).cos(), wt.cos());
+                let (p1, p2) = (s2 * (x1 - x2), s2 * (x1 + x2));
+                let corrected = p1 * p1 / (2.0 * sh * sh) + p2 * p2 / (2.0 * ch * ch);
+                assert!((corrected - 1.0).abs() < 1e-13, "zeta = {zeta}: {corrected}");
+                printed_max = printed_max.max((p1 / (2.0 * sh * sh) + p2 / (2.0 * ch * ch) - 1.0).abs());
+            }
+            assert!(
+                printed_max > 0.5,
+                "the printed (3.37) should fail; max residual {printed_max}"
+            );
+        }
+        // ζ = 0: X₁ = X₂, so X₁′ = 0 and the motion is along X₂′.
+        let (x1, x2) = (0.37f64, 0.37f64);
+        assert_eq!(s2 * (x1 - x2), 0.0);
+    }
 }

@@ -1,14 +1,25 @@
 //! Quadrature rules for the ξ-integrals on [0, 2π] and the φ-integrals on [0, φ_max].
 //!
-//! Two rules are offered:
+//! Three rules are offered:
 //! * [`GaussLegendre`] of order `n`: fixed cost, exact for polynomials of degree `2n − 1`;
 //!   the integrands of Chapters 3 and 5 are smooth (analytic) on their ranges, so the error
 //!   falls geometrically with `n`. Nodes come from Newton's method on the three-term
 //!   recurrence and are computed once, when the rule is built.
+//! * [`Periodic`] (the N-point midpoint rule): for integrands that are analytic and *even
+//!   about both ends* of [a, b] — i.e. whose even reflection is a smooth function of period
+//!   2(b − a), such as any g(cos²ξ) on [0, π/2] — it is the trapezoid rule over a full period,
+//!   equivalently Gauss–Chebyshev in x = cos(π(ξ − a)/(b − a)): exact for the cosine
+//!   polynomials Σ_k c_k cos(kπ(ξ − a)/(b − a)) of degree k ≤ 2N − 1 and geometrically
+//!   convergent, needing fewer nodes than Gauss–Legendre there (Gauss–Legendre clusters its
+//!   nodes at the ends, which a periodic integrand does not need). For other integrands it is
+//!   only second-order accurate: do not use it for non-periodic integrands (the sieve's
+//!   φ-integrals, for example).
 //! * [`adaptive`] Gauss–Kronrod (G7/K15) with global bisection to an absolute or relative
 //!   tolerance, for references and for integrands with unknown smoothness.
 //!
-//! [`Rule`] names a choice and [`Quadrature`] is a prepared, reusable rule.
+//! [`Rule`] names a choice and [`Quadrature`] is a prepared, reusable rule. [`Rule::preset`]
+//! names Gauss–Legendre/adaptive rules usable on any smooth integrand; the bumpy wall's
+//! ξ-presets (periodic rule) are `boundary::bumpy::xi_rule`.
 
 use crate::GeometryError;
 
@@ -31,6 +42,13 @@ pub enum Rule {
     GaussLegendre {
         /// Number of nodes.
         order: usize,
+    },
+    /// The midpoint rule with `nodes` equal panels, `1 ..= 1024` ([`Periodic`]): only for
+    /// integrands even about both ends of the range (even periodic integrands such as
+    /// g(cos²ξ) on [0, π/2]).
+    Periodic {
+        /// Number of nodes.
+        nodes: usize,
     },
     /// Adaptive Gauss–Kronrod (G7/K15) to `max(abs_tol, rel_tol·|I|)`.
     Adaptive {
@@ -69,7 +87,8 @@ impl Default for Rule {
 pub struct Estimate {
     /// The integral.
     pub value: f64,
-    /// Estimated absolute error (for Gauss–Legendre: `NaN`-free 0.0, no estimate is made).
+    /// Estimated absolute error (for Gauss–Legendre and the periodic rule: 0.0, no estimate
+    /// is made).
     pub abs_error: f64,
     /// Number of integrand evaluations.
     pub evaluations: usize,
@@ -151,6 +170,52 @@ impl GaussLegendre {
             s += w * f(m + h * x);
         }
         s * h
+    }
+}
+
+/// The N-point midpoint rule on [0, 1], x_j = (j + ½)/N, w_j = 1/N: the rule for integrands
+/// that are even about both ends of the range (module docs). On [0, π/2] with f = g(cos²ξ)
+/// it is N-point Gauss–Chebyshev in x = cos 2ξ: exact for polynomials in cos 2ξ of degree
+/// ≤ 2N − 1.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Periodic {
+    nodes: Vec<f64>,
+}
+
+impl Periodic {
+    /// Largest supported number of nodes.
+    pub const MAX_NODES: usize = 1024;
+
+    /// Builds the `nodes`-point rule, `1 ..= 1024`.
+    pub fn new(nodes: usize) -> Result<Self, GeometryError> {
+        if nodes == 0 || nodes > Self::MAX_NODES {
+            return Err(GeometryError::QuadratureOrder { value: nodes });
+        }
+        let nf = nodes as f64;
+        Ok(Self {
+            nodes: (0..nodes).map(|j| (j as f64 + 0.5) / nf).collect(),
+        })
+    }
+
+    /// Number of nodes.
+    pub fn order(&self) -> usize {
+        self.nodes.len()
+    }
+
+    /// Nodes on [0, 1], ascending (every weight is 1/N).
+    pub fn nodes(&self) -> &[f64] {
+        &self.nodes
+    }
+
+    /// ∫_a^b f(x) dx.
+    #[inline]
+    pub fn integrate<F: FnMut(f64) -> f64>(&self, a: f64, b: f64, mut f: F) -> f64 {
+        let h = b - a;
+        let mut s = 0.0;
+        for x in &self.nodes {
+            s += f(a + h * x);
+        }
+        s * h / self.nodes.len() as f64
     }
 }
 
@@ -292,6 +357,8 @@ fn check_adaptive(abs_tol: f64, rel_tol: f64, max_intervals: usize) -> Result<()
 pub enum Quadrature {
     /// Fixed Gauss–Legendre.
     GaussLegendre(GaussLegendre),
+    /// Midpoint rule for even periodic integrands.
+    Periodic(Periodic),
     /// Adaptive G7/K15.
     Adaptive {
         /// Absolute tolerance.
@@ -308,6 +375,7 @@ impl Quadrature {
     pub fn new(rule: Rule) -> Result<Self, GeometryError> {
         match rule {
             Rule::GaussLegendre { order } => Ok(Quadrature::GaussLegendre(GaussLegendre::new(order)?)),
+            Rule::Periodic { nodes } => Ok(Quadrature::Periodic(Periodic::new(nodes)?)),
             Rule::Adaptive {
                 abs_tol,
                 rel_tol,
@@ -349,6 +417,17 @@ impl Quadrature {
                     value,
                     abs_error: 0.0,
                     evaluations: gl.order(),
+                })
+            }
+            Quadrature::Periodic(pr) => {
+                let value = pr.integrate(a, b, &mut f);
+                if !value.is_finite() {
+                    return Err(GeometryError::NonFiniteIntegrand);
+                }
+                Ok(Estimate {
+                    value,
+                    abs_error: 0.0,
+                    evaluations: pr.order(),
                 })
             }
             Quadrature::Adaptive {
@@ -442,5 +521,103 @@ mod tests {
             }),
             Err(GeometryError::Tolerance { .. })
         ));
+    }
+
+    #[test]
+    fn periodic_exact_for_cosine_polynomials_of_degree_below_2n() {
+        use std::f64::consts::FRAC_PI_2;
+        // ∫₀^{π/2} cos(2kξ) dξ = 0 for k ≥ 1 and π/2 for k = 0; the N-node rule is exact for
+        // k ≤ 2N − 1 and not for k = 2N (it gives −π/2 there). Tolerance: k·ε·N rule with
+        // k = 8 on values of size π/2 (node sums of N terms of size ≤ 1).
+        for n in 1..=24usize {
+            let q = Quadrature::new(Rule::Periodic { nodes: n }).unwrap();
+            let tol = 8.0 * f64::EPSILON * n as f64 * FRAC_PI_2;
+            for k in 0..2 * n {
+                let v = q
+                    .integrate(0.0, FRAC_PI_2, |x| (2.0 * k as f64 * x).cos())
+                    .unwrap();
+                let exact = if k == 0 { FRAC_PI_2 } else { 0.0 };
+                assert!((v - exact).abs() < tol, "n={n} k={k} v={v}");
+            }
+            let v = q
+                .integrate(0.0, FRAC_PI_2, |x| (4.0 * n as f64 * x).cos())
+                .unwrap();
+            assert!((v + FRAC_PI_2).abs() < tol, "n={n}: degree 2N must alias, v={v}");
+            // Products of powers of cos²ξ and sin²ξ of total degree ≤ 2N − 1 are cosine
+            // polynomials of that degree: ∫₀^{π/2} cos^{2i}ξ sin^{2j}ξ dξ = B(i+½, j+½)/2.
+            for i in 0..n {
+                let j = n - 1 - i;
+                let v = q
+                    .integrate(0.0, FRAC_PI_2, |x| {
+                        x.cos().powi(2 * i as i32) * x.sin().powi(2 * j as i32)
+                    })
+                    .unwrap();
+                assert!((v - half_beta(i, j)).abs() < tol, "n={n} i={i} j={j}");
+            }
+        }
+        assert!(matches!(
+            Quadrature::new(Rule::Periodic { nodes: 0 }),
+            Err(GeometryError::QuadratureOrder { value: 0 })
+        ));
+        assert!(matches!(
+            Periodic::new(1025),
+            Err(GeometryError::QuadratureOrder { value: 1025 })
+        ));
+        let q = Quadrature::new(Rule::Periodic { nodes: 4 }).unwrap();
+        assert!(matches!(
+            q.integrate(0.0, 1.0, |_| f64::NAN),
+            Err(GeometryError::NonFiniteIntegrand)
+        ));
+    }
+
+    /// B(i+½, j+½)/2 = ∫₀^{π/2} cos^{2i} sin^{2j} = (π/2)·(2i−1)!!(2j−1)!!/(2(i+j))!!.
+    fn half_beta(i: usize, j: usize) -> f64 {
+        let mut v = std::f64::consts::FRAC_PI_2;
+        // Build up one factor (2m−1)/(2m) per step of i + j, taking odd factors from i then j.
+        let mut m = 0usize;
+        for a in 1..=i {
+            m += 1;
+            v *= (2 * a - 1) as f64 / (2 * m) as f64;
+        }
+        for b in 1..=j {
+            m += 1;
+            v *= (2 * b - 1) as f64 / (2 * m) as f64;
+        }
+        v
+    }
+
+    #[test]
+    fn periodic_converges_geometrically_on_an_even_periodic_integral() {
+        use std::f64::consts::FRAC_PI_2;
+        // ∫₀^{π/2} dξ/(1 + a cos²ξ) = π/(2√(1+a)). In x = cos 2ξ the integrand has a pole at
+        // x* = −(1 + 2/a), so the N-node error is ≈ 2·(π/2)/√(1+a)·ρ^{−2N},
+        // ρ = |x*| + √(x*² − 1). Tolerance: 4× that asymptote plus the k·ε·N round-off rule.
+        for a in [0.5, 3.0, 30.0] {
+            let exact = FRAC_PI_2 / (1.0f64 + a).sqrt();
+            let xs: f64 = 1.0 + 2.0 / a;
+            let rho = xs + (xs * xs - 1.0).sqrt();
+            let mut prev = f64::INFINITY;
+            for n in 1..=40usize {
+                let q = Quadrature::new(Rule::Periodic { nodes: n }).unwrap();
+                let v = q
+                    .integrate(0.0, FRAC_PI_2, |x| 1.0 / (1.0 + a * x.cos().powi(2)))
+                    .unwrap();
+                let err = (v - exact).abs();
+                let bound =
+                    4.0 * 2.0 * exact * rho.powi(-2 * n as i32) + 8.0 * f64::EPSILON * n as f64 * exact;
+                assert!(err <= bound, "a={a} n={n} err={err:e} bound={bound:e}");
+                if err > 100.0 * f64::EPSILON * exact {
+                    assert!(err < prev, "a={a} n={n}: error must fall");
+                }
+                prev = err;
+            }
+        }
+        // Gauss–Legendre of the same order is less accurate on this periodic integrand
+        // (a = 3, n = 8): the reason the periodic rule is the ξ-rule of the bumpy wall.
+        let exact = FRAC_PI_2 / 2.0;
+        let f = |x: f64| 1.0 / (1.0 + 3.0 * x.cos().powi(2));
+        let ep = (Periodic::new(8).unwrap().integrate(0.0, FRAC_PI_2, f) - exact).abs();
+        let eg = (GaussLegendre::new(8).unwrap().integrate(0.0, FRAC_PI_2, f) - exact).abs();
+        assert!(ep < eg, "periodic {ep:e} vs Gauss-Legendre {eg:e}");
     }
 }

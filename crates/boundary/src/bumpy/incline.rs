@@ -49,19 +49,7 @@ fn finite_out(name: &'static str, v: f64) -> Result<f64, BoundaryError> {
     if v.is_finite() {
         Ok(v)
     } else {
-        Err(BoundaryError::OutOfRange {
-            name,
-            value: v,
-            range: "finite result (inputs too extreme)",
-        })
-    }
-}
-
-fn kinetic_err(nu: f64) -> BoundaryError {
-    BoundaryError::OutOfRange {
-        name: "nu",
-        value: nu,
-        range: "(0, nu_m) of the closure",
+        Err(BoundaryError::NotRepresentable { quantity: name })
     }
 }
 
@@ -138,9 +126,8 @@ impl BumpyBoundary {
     ) -> Result<f64, BoundaryError> {
         let w = check_w(w)?;
         let sp = check_finite("S/P", stress_ratio)?;
-        let nu = co.nu();
-        let a = co.a().map_err(|_| kinetic_err(nu))?.value;
-        let du = co.du_dy(w, sp).map_err(|_| kinetic_err(nu))?;
+        let a = co.a()?.value;
+        let du = co.du_dy(w, sp)?;
         let s = self.xi_sums(w * w)?;
         let c_m = self.c_m();
         let s2 = self.s2();

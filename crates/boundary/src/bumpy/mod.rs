@@ -46,12 +46,14 @@ const SQRT2_OVER_PI32: f64 = 0.253_974_543_736_964_3;
 /// √(2/π).
 const SQRT_2_OVER_PI: f64 = 0.797_884_560_802_865_4;
 
-/// Gauss–Legendre order over ξ ∈ [0, π/2] of [`Preset::Default`]: the smallest order whose
-/// largest relative error on the verification grid is below 1e-10 (measured by
-/// `reference::bumpy::xi_convergence`, see `docs/parts/bumpy.md`).
-pub const DEFAULT_XI_ORDER: usize = 10;
-/// Gauss–Legendre order over ξ ∈ [0, π/2] of [`Preset::Fast`] (≤ 1e-6 on the grid).
-pub const FAST_XI_ORDER: usize = 6;
+/// Nodes of the periodic (midpoint) ξ-rule on [0, π/2] of [`Preset::Default`]: the smallest
+/// N whose largest relative error is ≤ ~1e-10 on the verification grid (2.3e-14) and on the
+/// extremes with T ≳ B/3 (2.8e-10 at θ = π/2, V₂² = V₃² = 0; measured by the ignored test
+/// `bumpy::tests::xi_rule_table`, table in `docs/parts/bumpy.md`).
+pub const DEFAULT_XI_ORDER: usize = 8;
+/// Nodes of the periodic ξ-rule of [`Preset::Fast`] (≤ 1e-6 on the grid and the extremes with
+/// T ≳ B/3).
+pub const FAST_XI_ORDER: usize = 5;
 
 /// Largest accepted tr **B** (units of T): keeps (T + tr B)^{3/2}·λ within `f64`.
 pub const MAX_TRACE_B: f64 = 1e150;
@@ -81,6 +83,8 @@ enum XiMethod {
     Axisymmetric,
     /// Gauss–Legendre on [0, π/2] with nodes u = cos²ξ and weights ×4 (ξ-symmetry).
     Legendre { order: usize, u: Vec<f64>, w: Vec<f64> },
+    /// Midpoint rule on [0, π/2] (Gauss–Chebyshev in cos 2ξ), nodes u = cos²ξ, weights ×4.
+    Periodic { nodes: usize, u: Vec<f64>, w: Vec<f64> },
     /// Adaptive G7/K15 on [0, π/2], one integral per ξ-sum.
     Adaptive(Quadrature),
 }
@@ -169,8 +173,9 @@ impl BumpyBoundary {
         Self::with_rule(wall, e_w, vibration, xi_rule(Preset::Default))
     }
 
-    /// As [`BumpyBoundary::new`] with the ξ-rule of a named preset (Fast: GL order
-    /// [`FAST_XI_ORDER`], Default: [`DEFAULT_XI_ORDER`], Accurate: adaptive to 1e-13).
+    /// As [`BumpyBoundary::new`] with the ξ-rule of a named preset ([`xi_rule`]; Fast:
+    /// periodic rule with [`FAST_XI_ORDER`] nodes, Default: [`DEFAULT_XI_ORDER`], Accurate:
+    /// adaptive to 1e-13).
     pub fn with_preset(
         wall: BumpyWall,
         e_w: f64,
@@ -181,8 +186,9 @@ impl BumpyBoundary {
     }
 
     /// As [`BumpyBoundary::new`] with an explicit quadrature rule for the ξ-integral over
-    /// [0, π/2] (the integrands are even under ξ → −ξ and ξ → π − ξ). The rule is used only
-    /// when **B** is neither isotropic nor axisymmetric about N (V₁² = V₃²).
+    /// [0, π/2] (the integrands are even under ξ → −ξ and ξ → π − ξ, so [`Rule::Periodic`] is
+    /// the efficient choice). The rule is used only when **B** is neither isotropic nor
+    /// axisymmetric about N (V₁² = V₃²).
     pub fn with_rule(
         wall: BumpyWall,
         e_w: f64,
@@ -229,6 +235,19 @@ impl BumpyBoundary {
                         u,
                         w,
                     }
+                }
+                Quadrature::Periodic(pr) => {
+                    let n = pr.order();
+                    let (u, w) = pr
+                        .nodes()
+                        .iter()
+                        .map(|x| {
+                            let c = (0.5 * PI * x).cos();
+                            // ∫₀^{2π} = 4∫₀^{π/2}, equal weights (π/2)/N.
+                            (c * c, 2.0 * PI / n as f64)
+                        })
+                        .unzip();
+                    XiMethod::Periodic { nodes: n, u, w }
                 }
                 q @ Quadrature::Adaptive { .. } => XiMethod::Adaptive(q),
             }
@@ -293,7 +312,7 @@ impl BumpyBoundary {
                 let cf = self.cap.functions(r)?;
                 s.add(2.0 * PI, 0.5, t, v2, v1, &cf);
             }
-            XiMethod::Legendre { u, w, .. } => {
+            XiMethod::Legendre { u, w, .. } | XiMethod::Periodic { u, w, .. } => {
                 for (&u, &w) in u.iter().zip(w) {
                     let bb = v1 * u + v3 * (1.0 - u);
                     let cf = self.cap.functions((v2 - bb) / (t + bb))?;
@@ -433,6 +452,11 @@ impl BumpyBoundary {
             XiMethod::Legendre { order, .. } => {
                 format!("Gauss-Legendre n = {order} over xi in [0, pi/2], x4 by symmetry")
             }
+            XiMethod::Periodic { nodes, .. } => {
+                format!(
+                    "midpoint (Gauss-Chebyshev in cos 2xi) N = {nodes} over xi in [0, pi/2], x4 by symmetry"
+                )
+            }
             XiMethod::Adaptive(Quadrature::Adaptive { rel_tol, abs_tol, .. }) => {
                 format!("adaptive G7/K15 over xi in [0, pi/2] (rel {rel_tol:e}, abs {abs_tol:e}), x4")
             }
@@ -533,17 +557,230 @@ impl BumpyBoundary {
     }
 }
 
-/// The ξ-rule of a preset: GL orders measured on the verification grid.
+/// The ξ-rule of a preset: the periodic (midpoint) rule, N measured on the verification grid
+/// (the ξ-integrands are functions of cos²ξ, so it is Gauss–Chebyshev in cos 2ξ and needs
+/// fewer nodes than Gauss–Legendre, [`geometry::quad::Periodic`]); Accurate is adaptive.
 pub fn xi_rule(preset: Preset) -> Rule {
     match preset {
-        Preset::Fast => Rule::GaussLegendre { order: FAST_XI_ORDER },
-        Preset::Default => Rule::GaussLegendre {
-            order: DEFAULT_XI_ORDER,
+        Preset::Fast => Rule::Periodic { nodes: FAST_XI_ORDER },
+        Preset::Default => Rule::Periodic {
+            nodes: DEFAULT_XI_ORDER,
         },
         Preset::Accurate => Rule::Adaptive {
             abs_tol: 0.0,
             rel_tol: 1e-13,
             max_intervals: 200,
         },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::vibration::VibrationStats;
+
+    /// One anisotropic case of the ξ-rule measurement: θ, (V_t², V_n², V_τ²), α, T.
+    type XiCase = (f64, [f64; 3], f64, f64);
+
+    /// The anisotropic cases of `reference::bumpy::xi_convergence` (θ × V² × α × T).
+    fn grid_cases() -> Vec<XiCase> {
+        let mut out = Vec::new();
+        for theta in [PI / 12.0, PI / 6.0, PI / 3.0, PI / 2.0 - 0.01] {
+            for fr in [[2.0, 0.0, 1.0], [1.0, 1.5, 0.5]] {
+                for alpha in [1.0, 2.0] {
+                    for t in [0.01, 1.0, 100.0] {
+                        out.push((theta, fr, alpha, t));
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// Extremes: V₁² = 0 or V₃² = 0, T ≪ B and T ≫ B, θ → 0 and θ → π/2.
+    fn extreme_cases(t_values: &[f64]) -> Vec<XiCase> {
+        let mut out = Vec::new();
+        for theta in [0.01, PI / 6.0, PI / 2.0 - 1e-6, PI / 2.0] {
+            for fr in [[0.0, 1.0, 2.0], [2.0, 1.0, 0.0], [3.0, 0.0, 0.0], [0.0, 2.9, 0.1]] {
+                for &t in t_values {
+                    out.push((theta, fr, 1.0, t));
+                }
+            }
+        }
+        out
+    }
+
+    fn try_sums(case: &XiCase, rule: Rule) -> Result<XiSums, BoundaryError> {
+        let (theta, fr, alpha, t) = *case;
+        let wall = BumpyWall::from_theta(theta)?;
+        let vib = Vibration::from_statistics(VibrationStats::diagonal(alpha, fr[0], fr[1], fr[2]))?;
+        BumpyBoundary::with_rule(wall, 0.9, vib, rule)?.xi_sums(t)
+    }
+
+    fn sums(case: &XiCase, rule: Rule) -> XiSums {
+        try_sums(case, rule).unwrap()
+    }
+
+    /// Adaptive to 1e-14; where round-off (error estimate at 50ε|I| with tiny |I|) stops
+    /// it, 1e-13 (the Accurate preset).
+    fn reference(case: &XiCase) -> XiSums {
+        try_sums(case, EXACT).unwrap_or_else(|_| sums(case, xi_rule(Preset::Accurate)))
+    }
+
+    fn max_rel(a: &XiSums, b: &XiSums) -> f64 {
+        (0..8)
+            .map(|i| {
+                let (x, y) = (a.component(i), b.component(i));
+                if x == y { 0.0 } else { (x - y).abs() / y.abs() }
+            })
+            .fold(0.0, f64::max)
+    }
+
+    const EXACT: Rule = Rule::Adaptive {
+        abs_tol: 0.0,
+        rel_tol: 1e-14,
+        max_intervals: 4000,
+    };
+
+    fn worst(cases: &[XiCase], exact: &[XiSums], rule: Rule) -> f64 {
+        cases
+            .iter()
+            .zip(exact)
+            .map(|(c, e)| max_rel(&sums(c, rule), e))
+            .fold(0.0, f64::max)
+    }
+
+    /// The presets meet their accuracy on the verification grid: Default ≤ 1e-10 and Fast
+    /// ≤ 1e-6 relative on every ξ-integral (the preset definitions), against adaptive 1e-14.
+    #[test]
+    fn xi_presets_meet_their_accuracy_on_the_grid() {
+        let cases = grid_cases();
+        let exact: Vec<_> = cases.iter().map(reference).collect();
+        let d = worst(&cases, &exact, xi_rule(Preset::Default));
+        assert!(d <= 1e-10, "Default: {d:e}");
+        let f = worst(&cases, &exact, xi_rule(Preset::Fast));
+        assert!(f <= 1e-6, "Fast: {f:e}");
+    }
+
+    /// The sieve's φ-integrands are not periodic: it rejects [`Rule::Periodic`] with a typed
+    /// error rather than integrating them to second order only.
+    #[test]
+    fn sieve_rejects_the_periodic_rule() {
+        use crate::sieve::{SieveBoundary, SieveSpecies};
+        let mesh = geometry::sieve::SieveMesh::new(1.4, 1.2).unwrap();
+        let species = [SieveSpecies::new(1.0, 0.9).unwrap()];
+        let vib = Vibration::from_statistics(VibrationStats::diagonal(1.0, 1.0, 1.5, 0.5)).unwrap();
+        let r = SieveBoundary::new(mesh, &species, vib, Rule::Periodic { nodes: 8 });
+        assert!(matches!(r, Err(BoundaryError::OutOfRange { value, .. }) if value == 8.0));
+    }
+
+    /// The measurement behind the presets (`docs/parts/bumpy.md`): largest relative error of
+    /// the eight ξ-integrals for the periodic (midpoint) rule and Gauss–Legendre, N = 3..=16.
+    #[test]
+    #[ignore = "measurement table; run with --ignored --nocapture"]
+    fn xi_rule_table() {
+        let sets: [(&str, Vec<XiCase>); 3] = [
+            ("grid", grid_cases()),
+            (
+                "extremes, T in {1, 100, 1e4, 1e8}",
+                extreme_cases(&[1.0, 100.0, 1e4, 1e8]),
+            ),
+            (
+                "extremes, T in {1e-2, 1e-4} (T << B)",
+                extreme_cases(&[1e-2, 1e-4]),
+            ),
+        ];
+        for (name, cases) in &sets {
+            let exact: Vec<_> = cases.iter().map(reference).collect();
+            println!("{name} ({} cases)", cases.len());
+            if name == &"grid" {
+                time_rules();
+            }
+            println!("| N | periodic | Gauss-Legendre |");
+            for n in [3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 14, 16, 24, 32, 64] {
+                let p = worst(cases, &exact, Rule::Periodic { nodes: n });
+                let g = worst(cases, &exact, Rule::GaussLegendre { order: n });
+                println!("| {n} | {p:.1e} | {g:.1e} |");
+            }
+            // A priori convergence factor: the integrands are ∫ w(x')√(T + V₂²x'² + b(1−x'²))dx'
+            // over x' ∈ [cos θ, 1], singular in b at b* = −(T + V₂²cos²θ)/sin²θ; b is linear in
+            // x = cos 2ξ, so Gauss–Chebyshev converges like ρ^(−2N).
+            let mut worst_ratio: f64 = 0.0;
+            let mut worst_case = String::new();
+            for (c, e) in cases.iter().zip(&exact) {
+                let (theta, fr, alpha, t) = *c;
+                let (v1, v2, v3) = (
+                    alpha * alpha * fr[0],
+                    alpha * alpha * fr[1],
+                    alpha * alpha * fr[2],
+                );
+                let (ct, st) = (theta.cos(), theta.sin());
+                let bstar = -(t + v2 * ct * ct) / (st * st);
+                let xs = (0.5 * (v1 + v3) - bstar) / (0.5 * (v1 - v3)).abs();
+                let rho = xs + (xs * xs - 1.0).sqrt();
+                for n in [4usize, 6, 8, 12, 16, 24, 32, 64] {
+                    let err = max_rel(&sums(c, Rule::Periodic { nodes: n }), e);
+                    let est = rho.powi(-2 * n as i32);
+                    if err > 1e-14 && err / est > worst_ratio {
+                        worst_ratio = err / est;
+                        worst_case = format!("{c:?} N={n} rho={rho:.4} err={err:.1e} est={est:.1e}");
+                    }
+                }
+            }
+            println!("largest err / rho^(-2N): {worst_ratio:.2e} at {worst_case}");
+            for n in [6usize, 8, 9] {
+                let mut w = (0.0, String::new());
+                for (c, e) in cases.iter().zip(&exact) {
+                    let err = max_rel(&sums(c, Rule::Periodic { nodes: n }), e);
+                    if err > w.0 {
+                        w = (err, format!("{c:?}"));
+                    }
+                }
+                println!("N={n}: worst {:.1e} at {}", w.0, w.1);
+            }
+        }
+    }
+
+    /// Rough per-evaluation cost (the benchmark case of `benches/rates.rs`); noisy under load.
+    fn time_rules() {
+        let wall = BumpyWall::from_theta(PI / 6.0).unwrap();
+        let vib = Vibration::from_statistics(VibrationStats {
+            alpha: 1.5,
+            vt2: 1.8,
+            vn2: 0.8,
+            vtau2: 0.4,
+            b12: 0.2,
+            b13: 0.0,
+            b23: 0.0,
+        })
+        .unwrap();
+        let flow = FlowState {
+            nu: 0.3,
+            temperature: 0.9,
+            slip: [0.05, 0.0, 0.0],
+            grad_u: Some([[0.0, 0.1, 0.0], [0.0; 3], [0.0; 3]]),
+        };
+        let rules = [
+            Rule::Periodic { nodes: 5 },
+            Rule::Periodic { nodes: 6 },
+            Rule::Periodic { nodes: 8 },
+            Rule::GaussLegendre { order: 6 },
+            Rule::GaussLegendre { order: 10 },
+        ];
+        for rule in rules {
+            let bc = BumpyBoundary::with_rule(wall.clone(), 0.9, vib, rule).unwrap();
+            let n = 200_000;
+            let mut best = f64::INFINITY;
+            for _ in 0..5 {
+                let t0 = std::time::Instant::now();
+                let mut acc = 0.0;
+                for _ in 0..n / 5 {
+                    acc += bc.rates(std::hint::black_box(&flow), 1.0).unwrap().f;
+                }
+                std::hint::black_box(acc);
+                best = best.min(t0.elapsed().as_secs_f64() / (n / 5) as f64 * 1e9);
+            }
+            println!("timing {rule:?}: {best:.0} ns per rates()");
+        }
     }
 }

@@ -465,6 +465,15 @@ impl SieveBoundary {
                 PhiRule::Nodes(order)
             }
             Rule::Adaptive { .. } => PhiRule::Adaptive(Quadrature::new(rule).map_err(geometry_err)?),
+            // The midpoint rule is spectral only for even periodic integrands; the φ-integrands
+            // on [0, φ_max] are not, so it would be silently second order here.
+            Rule::Periodic { nodes } => {
+                return Err(BoundaryError::OutOfRange {
+                    name: "phi rule (Rule::Periodic nodes)",
+                    value: nodes as f64,
+                    range: "not accepted: use Rule::GaussLegendre or Rule::Adaptive (phi-integrands are not periodic)",
+                });
+            }
         };
         let species = species
             .iter()
@@ -549,11 +558,9 @@ impl SieveBoundary {
             out.energy_supply,
             out.dissipation,
         ];
-        if let Some(bad) = all.iter().find(|v| !v.is_finite()) {
-            return Err(BoundaryError::OutOfRange {
-                name: "sieve rate (inputs too extreme to represent)",
-                value: *bad,
-                range: "finite",
+        if all.iter().any(|v| !v.is_finite()) {
+            return Err(BoundaryError::NotRepresentable {
+                quantity: "sieve rate",
             });
         }
         Ok(out)
@@ -569,6 +576,7 @@ impl SieveBoundary {
             } else {
                 match self.rule_spec {
                     Rule::GaussLegendre { order } => format!("Gauss-Legendre n = {order} over phi"),
+                    Rule::Periodic { nodes } => format!("midpoint n = {nodes} over phi"),
                     Rule::Adaptive { rel_tol, .. } => {
                         format!("adaptive G7/K15 rel_tol = {rel_tol:e} over phi")
                     }

@@ -234,11 +234,9 @@ impl Monosized {
             out.dissipation,
             out.mass_flux,
         ];
-        if let Some(v) = all.iter().find(|v| !v.is_finite()) {
-            return Err(BoundaryError::OutOfRange {
-                name: "monosized sieve rate (inputs too extreme to represent)",
-                value: *v,
-                range: "finite",
+        if all.iter().any(|v| !v.is_finite()) {
+            return Err(BoundaryError::NotRepresentable {
+                quantity: "monosized sieve rate",
             });
         }
         Ok(out)

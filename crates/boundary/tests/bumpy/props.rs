@@ -123,7 +123,13 @@ fn never_panics_valid_is_finite() {
                         match r {
                             Ok(x) => prop_assert!(x.is_finite()),
                             Err(e) => prop_assert!(
-                                matches!(e, BoundaryError::OutOfRange { .. } | BoundaryError::Geometry(_)),
+                                matches!(
+                                    e,
+                                    BoundaryError::OutOfRange { .. }
+                                        | BoundaryError::Geometry(_)
+                                        | BoundaryError::Kinetic(_)
+                                        | BoundaryError::NotRepresentable { .. }
+                                ),
                                 "{:?}",
                                 e
                             ),

@@ -98,7 +98,11 @@ fn describe_lists_terms() {
     let an = BumpyBoundary::new(wall.clone(), 1.0, vib).unwrap();
     let d = an.describe();
     let text = d.to_string();
-    assert!(text.contains("Gauss-Legendre n = 10"), "{text}");
+    let xi = format!(
+        "midpoint (Gauss-Chebyshev in cos 2xi) N = {}",
+        boundary::bumpy::DEFAULT_XI_ORDER
+    );
+    assert!(text.contains(&xi), "{text}");
     assert!(text.contains("M^c") && text.contains("(3.26)"), "{text}");
     assert!(d.omitted.iter().any(|(n, _)| n.contains("dissipation")));
     let none = BumpyBoundary::new(wall, 0.9, Vibration::NONE).unwrap();

@@ -21,7 +21,12 @@ fn extreme() -> impl Strategy<Value = f64> {
 
 /// The error variants construction and evaluation may return.
 fn typed(err: &BoundaryError) -> bool {
-    matches!(err, BoundaryError::OutOfRange { .. } | BoundaryError::Geometry(_))
+    matches!(
+        err,
+        BoundaryError::OutOfRange { .. }
+            | BoundaryError::Geometry(_)
+            | BoundaryError::NotRepresentable { .. }
+    )
 }
 
 fn config() -> Config {
