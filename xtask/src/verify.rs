@@ -8,59 +8,38 @@ use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::Path;
 
+type GridFn<'a> = &'a dyn Fn() -> Result<Vec<reference::Row>, granbc::boundary::BoundaryError>;
+
 struct Row {
     boundary: &'static str,
-    case: String,
-    rate: String,
-    closed: f64,
-    reference: f64,
-    rel_dev: f64,
+    row: reference::Row,
 }
 
 /// Runs every grid and writes the tables.
 pub fn run(root: &Path, args: &[String]) -> Result<()> {
     let full = !args.iter().any(|a| a == "--quick");
     let mut rows = Vec::new();
-    let t0 = std::time::Instant::now();
-    for r in reference::sieve::verification_rows(full)? {
-        rows.push(Row {
-            boundary: "sieve",
-            case: r.case,
-            rate: r.rate.to_string(),
-            closed: r.closed,
-            reference: r.reference,
-            rel_dev: r.rel_dev,
-        });
+    let grids: [(&'static str, GridFn); 2] = [
+        ("sieve", &|| reference::sieve::verification_rows(full)),
+        ("bumpy", &reference::bumpy::verification_grid),
+    ];
+    for (boundary, grid) in grids {
+        let t0 = std::time::Instant::now();
+        let n0 = rows.len();
+        rows.extend(grid()?.into_iter().map(|r| Row { boundary, row: r }));
+        println!(
+            "{boundary} grid: {} rows in {:.1} s",
+            rows.len() - n0,
+            t0.elapsed().as_secs_f64()
+        );
     }
-    println!(
-        "sieve grid: {} rows in {:.1} s",
-        rows.len(),
-        t0.elapsed().as_secs_f64()
-    );
-    let t1 = std::time::Instant::now();
-    let n0 = rows.len();
-    for r in reference::bumpy::verification_grid()? {
-        rows.push(Row {
-            boundary: "bumpy",
-            case: r.case,
-            rate: r.rate.to_string(),
-            closed: r.closed,
-            reference: r.reference,
-            rel_dev: r.rel_dev,
-        });
-    }
-    println!(
-        "bumpy grid: {} rows in {:.1} s",
-        rows.len() - n0,
-        t1.elapsed().as_secs_f64()
-    );
 
     let mut csv = String::from("boundary,case,rate,closed,reference,rel_dev\n");
     for r in &rows {
         let _ = writeln!(
             csv,
             "{},\"{}\",\"{}\",{:.12e},{:.12e},{:.3e}",
-            r.boundary, r.case, r.rate, r.closed, r.reference, r.rel_dev
+            r.boundary, r.row.case, r.row.rate, r.row.closed, r.row.reference, r.row.rel_dev
         );
     }
     let docs = root.join("docs");
@@ -69,11 +48,11 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
 
     let mut worst: BTreeMap<(&str, &str), (f64, &str, usize)> = BTreeMap::new();
     for r in &rows {
-        let e = worst.entry((r.boundary, r.rate.as_str())).or_insert((0.0, "", 0));
+        let e = worst.entry((r.boundary, r.row.rate)).or_insert((0.0, "", 0));
         e.2 += 1;
-        if r.rel_dev > e.0 || e.1.is_empty() {
-            e.0 = r.rel_dev;
-            e.1 = r.case.as_str();
+        if r.row.rel_dev > e.0 || e.1.is_empty() {
+            e.0 = r.row.rel_dev;
+            e.1 = r.row.case.as_str();
         }
     }
     let mut md = format!(

@@ -5,7 +5,7 @@
 //! The main entry points are [`bumpy::BumpyBoundary`] (an impenetrable bumpy wall, eqs. (3.23),
 //! (3.30), (3.31)) and [`sieve::SieveBoundary`] (a vibrating sieve, eqs. (5.20)–(5.51)), each
 //! assembled once from geometry, restitution and [`Vibration`] and then evaluated at a
-//! [`FlowState`]. Every closed form has a brute-force counterpart in [`reference`].
+//! [`FlowState`]. Every closed form has a brute-force counterpart in [`mod@reference`].
 //!
 //! ```
 //! use boundary::bumpy::BumpyBoundary;

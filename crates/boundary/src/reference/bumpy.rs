@@ -164,21 +164,7 @@ pub fn rates(
     })
 }
 
-/// One comparison of a closed form with its defining integral.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Row {
-    /// The case (θ, V², α, T, slip, gradient, b₁₂).
-    pub case: String,
-    /// The rate or component (`M_t`, `M_N`, `M_tau`, `F`, `D`).
-    pub rate: &'static str,
-    /// The closed form ([`BumpyBoundary::rates`]).
-    pub closed: f64,
-    /// The brute-force integral ([`rates`]).
-    pub reference: f64,
-    /// |closed − reference| / scale, scale = |**M**_ref| for components of **M**, else
-    /// |reference| (0 when both vanish).
-    pub rel_dev: f64,
-}
+pub use super::Row;
 
 /// A point of the verification grid.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -65,3 +65,19 @@ where
     }
     Ok(outer?.value)
 }
+
+/// One comparison of a closed form with its defining integral (a row of `cargo xtask verify`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Row {
+    /// The case (geometry, vibration, temperature, slip, gradient).
+    pub case: String,
+    /// The rate or component, e.g. `"M_N"` or `"F t-fibres"`.
+    pub rate: &'static str,
+    /// The closed form.
+    pub closed: f64,
+    /// The brute-force evaluation of the defining integral.
+    pub reference: f64,
+    /// |closed − reference| / scale, scale = the size of the rate (the norm of the reference
+    /// vector for components of a momentum rate; 0 when both vanish).
+    pub rel_dev: f64,
+}

@@ -328,21 +328,7 @@ pub fn collisional(
     Ok(out)
 }
 
-/// One verification row: a rate (or component) of one case, closed form vs reference.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Row {
-    /// The case (mesh, σ, vibration, slip, gradient).
-    pub case: String,
-    /// The rate or component, e.g. `"M^C_N (t-fibres)"`.
-    pub rate: &'static str,
-    /// Closed form (this crate's [`crate::sieve`]).
-    pub closed: f64,
-    /// Defining integral.
-    pub reference: f64,
-    /// |closed − reference| / scale, scale = the magnitude of the rate (vector norm for
-    /// components).
-    pub rel_dev: f64,
-}
+pub use super::Row;
 
 /// One verification case.
 #[derive(Debug, Clone, PartialEq)]
