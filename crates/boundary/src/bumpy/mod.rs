@@ -46,14 +46,25 @@ const SQRT2_OVER_PI32: f64 = 0.253_974_543_736_964_3;
 /// √(2/π).
 const SQRT_2_OVER_PI: f64 = 0.797_884_560_802_865_4;
 
-/// Nodes of the periodic (midpoint) ξ-rule on [0, π/2] of [`Preset::Default`]: the smallest
-/// N whose largest relative error is ≤ ~1e-10 on the verification grid (2.3e-14) and on the
-/// extremes with T ≳ B/3 (2.8e-10 at θ = π/2, V₂² = V₃² = 0; measured by the ignored test
-/// `bumpy::tests::xi_rule_table`, table in `docs/parts/bumpy.md`).
+/// Nodes of the first (cheapest) periodic (midpoint) ξ-rule on [0, π/2] of
+/// [`Preset::Default`]: the smallest N whose largest relative error is ≤ 1e-10 on the
+/// verification grid (2.3e-14; measured by the ignored test `bumpy::tests::xi_rule_table`,
+/// table in `docs/parts/bumpy.md`). Where its a-priori estimate misses
+/// [`DEFAULT_XI_TOL`], the preset moves up [`XI_LADDER`] or to the adaptive rule
+/// ([`BumpyBoundary::with_preset`], `# Accuracy`).
 pub const DEFAULT_XI_ORDER: usize = 8;
-/// Nodes of the periodic ξ-rule of [`Preset::Fast`] (≤ 1e-6 on the grid and the extremes with
-/// T ≳ B/3).
+/// Nodes of the first periodic ξ-rule of [`Preset::Fast`] (≤ 1e-6 on the grid; guarded like
+/// [`DEFAULT_XI_ORDER`], against [`FAST_XI_TOL`]).
 pub const FAST_XI_ORDER: usize = 5;
+/// Relative accuracy that [`Preset::Default`] guarantees for every ξ-integral ([`XiSums`]).
+pub const DEFAULT_XI_TOL: f64 = 1e-10;
+/// Relative accuracy that [`Preset::Fast`] guarantees for every ξ-integral.
+pub const FAST_XI_TOL: f64 = 1e-6;
+/// The periodic rules (node counts) a preset may move up to, above its first order, before it
+/// falls back to the adaptive rule; precomputed at construction.
+pub const XI_LADDER: [usize; 7] = [8, 12, 16, 24, 32, 48, 64];
+/// Subinterval limit of the adaptive fallback and of [`Preset::Accurate`].
+const ADAPTIVE_MAX_INTERVALS: usize = 200;
 
 /// Largest accepted tr **B** (units of T): keeps (T + tr B)^{3/2}·λ within `f64`.
 pub const MAX_TRACE_B: f64 = 1e150;
@@ -87,6 +98,71 @@ enum XiMethod {
     Periodic { nodes: usize, u: Vec<f64>, w: Vec<f64> },
     /// Adaptive G7/K15 on [0, π/2], one integral per ξ-sum.
     Adaptive(Quadrature),
+    /// A preset: the first periodic rule of `rungs` whose a-priori error estimate meets `tol`
+    /// at the current T, else `fallback` (adaptive to `tol`); see `# Accuracy` on
+    /// [`BumpyBoundary::with_preset`].
+    Guarded {
+        tol: f64,
+        rungs: Vec<Rung>,
+        fallback: Quadrature,
+    },
+}
+
+/// One periodic rule of a preset's ladder.
+#[derive(Debug, Clone)]
+struct Rung {
+    /// N.
+    nodes: usize,
+    /// u_j = cos²ξ_j, ξ_j = (j + ½)π/(2N); every weight is 2π/N.
+    u: Vec<f64>,
+    /// The rule is used when ρ − 1 ≥ this, i.e. ρ^(−2N) ≤ tol: expm1(ln(1/tol)/(2N)).
+    min_rho_m1: f64,
+}
+
+impl Rung {
+    fn new(nodes: usize, tol: f64) -> Self {
+        let u = (0..nodes)
+            .map(|j| {
+                let c = ((j as f64 + 0.5) * PI / (2.0 * nodes as f64)).cos();
+                c * c
+            })
+            .collect();
+        Self {
+            nodes,
+            u,
+            min_rho_m1: (-tol.ln() / (2.0 * nodes as f64)).exp_m1(),
+        }
+    }
+}
+
+/// The nearest singularity of the ξ-integrands, for ρ (`# Accuracy` on
+/// [`BumpyBoundary::with_preset`]): b* = −(T + V₂²cos²θ)/sin²θ against the b-range
+/// [b_min, b_min + 2h] of eq. (3.24).
+#[derive(Debug, Clone, Copy)]
+struct XiSingularity {
+    /// min(V₁², V₃²).
+    b_min: f64,
+    /// 1/h, h = |V₁² − V₃²|/2 > 0.
+    inv_half: f64,
+    /// V₂² cos²θ.
+    v2c2: f64,
+    /// 1/sin²θ.
+    inv_s2: f64,
+}
+
+impl XiSingularity {
+    /// ρ − 1 at temperature t (> 0; +∞ when it overflows, never NaN for valid inputs):
+    /// δ = (b_min − b*)/h = |z*| − 1, ρ − 1 = δ + √(δ(2 + δ)), free of cancellation as ρ → 1.
+    #[inline]
+    fn rho_minus_one(&self, t: f64) -> f64 {
+        let delta = (self.b_min + (t + self.v2c2) * self.inv_s2) * self.inv_half;
+        delta + (delta * (2.0 + delta)).sqrt()
+    }
+}
+
+/// ρ^(−2N) from ρ − 1, the a-priori relative error estimate of the N-node periodic ξ-rule.
+fn periodic_estimate(rho_m1: f64, nodes: usize) -> f64 {
+    (-2.0 * nodes as f64 * rho_m1.ln_1p()).exp()
 }
 
 /// The ξ-integrals ⟨·⟩ = ∫₀^{2π} dξ that all rates are built from (module docs), with
@@ -154,8 +230,21 @@ pub struct BumpyBoundary {
     closure: JenkinsRichman,
     rule: Rule,
     method: XiMethod,
+    /// `None` when no ξ-quadrature is needed (isotropic or axisymmetric **B**).
+    sing: Option<XiSingularity>,
     s2: f64,
     sigma_bar: f64,
+}
+
+/// Which ξ-rule an evaluation uses (the guard's choice for presets).
+#[derive(Debug, Clone, Copy)]
+enum XiPick<'a> {
+    /// A closed form or a fixed rule given to [`BumpyBoundary::with_rule`].
+    Fixed,
+    /// A rung of a preset's ladder.
+    Rung(&'a Rung),
+    /// A preset's adaptive fallback.
+    Fallback(&'a Quadrature),
 }
 
 fn out_of_range(name: &'static str, value: f64, range: &'static str) -> BoundaryError {
@@ -169,26 +258,82 @@ impl BumpyBoundary {
     /// # Domain
     /// `e_w` ∈ (0, 1]; θ ≥ [`MIN_THETA`]; tr **B** ≤ [`MAX_TRACE_B`]. Otherwise
     /// [`BoundaryError::OutOfRange`].
+    ///
+    /// The ξ-integrals meet [`DEFAULT_XI_TOL`] at every state (see `# Accuracy` on
+    /// [`BumpyBoundary::with_preset`]).
     pub fn new(wall: BumpyWall, e_w: f64, vibration: Vibration) -> Result<Self, BoundaryError> {
-        Self::with_rule(wall, e_w, vibration, xi_rule(Preset::Default))
+        Self::with_preset(wall, e_w, vibration, Preset::Default)
     }
 
-    /// As [`BumpyBoundary::new`] with the ξ-rule of a named preset ([`xi_rule`]; Fast:
-    /// periodic rule with [`FAST_XI_ORDER`] nodes, Default: [`DEFAULT_XI_ORDER`], Accurate:
-    /// adaptive to 1e-13).
+    /// As [`BumpyBoundary::new`] with the ξ-rule of a named preset: Fast ([`FAST_XI_TOL`] =
+    /// 1e-6, from the periodic rule with [`FAST_XI_ORDER`] nodes), Default ([`DEFAULT_XI_TOL`]
+    /// = 1e-10, from [`DEFAULT_XI_ORDER`] nodes), Accurate (adaptive G7/K15 to 1e-13).
+    ///
+    /// # Accuracy
+    /// Every ξ-integrand is an analytic function g(x) of x = cos 2ξ on [−1, 1] (b =
+    /// V₁²cos²ξ + V₃²sin²ξ = m + d·x, eq. (3.24), m = (V₁² + V₃²)/2, d = (V₁² − V₃²)/2, and
+    /// the weights cos²ξ = (1 + x)/2, sin²ξ = (1 − x)/2), and the N-node midpoint rule in ξ on
+    /// [0, π/2] is N-point Gauss–Chebyshev in x, whose error for g analytic inside the
+    /// Bernstein ellipse E_ρ (foci ±1, semi-axes sum ρ) is O(ρ^(−2N)).
+    ///
+    /// *Singularities.* Every integrand is √p times a cap function times a polynomial in b,
+    /// and √p·√(1 + Rx'²) = √(T + V₂²x'² + b(1 − x'²)) (p = T + b, R of eq. (3.19)), so each is
+    /// ∫_{cosθ}^1 w(x')√(T + V₂²x'² + b(1 − x'²)) dx' × polynomial(b). As a function of b this
+    /// has branch points only on the cut b ≤ b* = −(T + V₂²cos²θ)/sin²θ (x' = cosθ; x' → 1
+    /// gives b → −∞). The branch point b = −T of √p alone and the pole R → ∞ of the cap
+    /// functions cancel in the product (at b = −T the radicand is (T + V₂²)x'² > 0): b = −T
+    /// is not a singularity. (b* ≤ −T always, so counting b = −T as "the nearer one" would be
+    /// wrongly pessimistic by up to 1/sin²θ.) The cut lies left of the b-range [min V², max V²]
+    /// ⊂ [0, ∞), so the largest ellipse passes through z* = (b* − m)/d, |z*| > 1, and
+    /// ρ = |z*| + √(z*² − 1); with δ = |z*| − 1 = (min(V₁², V₃²) − b*)/|d| it is evaluated as
+    /// ρ − 1 = δ + √(δ(2 + δ)) (no cancellation as ρ → 1).
+    ///
+    /// *Guard.* At each evaluation (one square root, a few flops, no allocation) the Fast and
+    /// Default presets use the first N of {`FAST_XI_ORDER` or `DEFAULT_XI_ORDER`} ∪
+    /// [`XI_LADDER`] with ρ^(−2N) ≤ tol (compared as ρ − 1 ≥ expm1(ln(1/tol)/(2N)),
+    /// thresholds precomputed), else adaptive G7/K15 to rel. tol (at most 200 subintervals,
+    /// [`BoundaryError::Geometry`] if it cannot converge). ρ^(−2N) was measured to be
+    /// conservative: error/estimate ≤ 0.16 over the grid and the extremes, ≤ 0.089 for the
+    /// ladder's N over the grid, the extremes and the T ≪ B corner (`docs/parts/bumpy.md`). ρ → 1, so N → ∞, when T ≪ B, V₂²cos²θ ≪ B and one
+    /// tangential V² ≈ 0 (b* → 0⁻ next to an end of the b-range); there the fallback is
+    /// used. [`BumpyBoundary::describe_for`] names the rule chosen for a state and
+    /// [`BumpyBoundary::xi_rule_at`] returns it. [`BumpyBoundary::with_rule`] is unguarded.
     pub fn with_preset(
         wall: BumpyWall,
         e_w: f64,
         vibration: Vibration,
         preset: Preset,
     ) -> Result<Self, BoundaryError> {
-        Self::with_rule(wall, e_w, vibration, xi_rule(preset))
+        let (first, tol) = match preset {
+            Preset::Fast => (FAST_XI_ORDER, FAST_XI_TOL),
+            Preset::Default => (DEFAULT_XI_ORDER, DEFAULT_XI_TOL),
+            Preset::Accurate => return Self::with_rule(wall, e_w, vibration, xi_rule(preset)),
+        };
+        let mut bc = Self::with_rule(wall, e_w, vibration, xi_rule(preset))?;
+        if matches!(bc.method, XiMethod::Periodic { .. }) {
+            let rungs = std::iter::once(first)
+                .chain(XI_LADDER.into_iter().filter(|&n| n > first))
+                .map(|n| Rung::new(n, tol))
+                .collect();
+            bc.method = XiMethod::Guarded {
+                tol,
+                rungs,
+                fallback: Quadrature::new(Rule::Adaptive {
+                    abs_tol: 0.0,
+                    rel_tol: tol,
+                    max_intervals: ADAPTIVE_MAX_INTERVALS,
+                })?,
+            };
+        }
+        Ok(bc)
     }
 
     /// As [`BumpyBoundary::new`] with an explicit quadrature rule for the ξ-integral over
     /// [0, π/2] (the integrands are even under ξ → −ξ and ξ → π − ξ, so [`Rule::Periodic`] is
     /// the efficient choice). The rule is used only when **B** is neither isotropic nor
-    /// axisymmetric about N (V₁² = V₃²).
+    /// axisymmetric about N (V₁² = V₃²). The rule is used as given at every state, without
+    /// the accuracy guard of the presets (`# Accuracy` on [`BumpyBoundary::with_preset`]);
+    /// [`BumpyBoundary::describe_for`] reports its a-priori error estimate.
     pub fn with_rule(
         wall: BumpyWall,
         e_w: f64,
@@ -252,7 +397,20 @@ impl BumpyBoundary {
                 q @ Quadrature::Adaptive { .. } => XiMethod::Adaptive(q),
             }
         };
+        let sing = match method {
+            XiMethod::Isotropic { .. } | XiMethod::Axisymmetric => None,
+            _ => {
+                let c = cap.cos_theta();
+                Some(XiSingularity {
+                    b_min: b[0][0].min(b[2][2]),
+                    inv_half: 2.0 / (b[0][0] - b[2][2]).abs(),
+                    v2c2: b[1][1] * c * c,
+                    inv_s2: 1.0 / cap.sin2_theta(),
+                })
+            }
+        };
         Ok(Self {
+            sing,
             s2: cap.sin2_theta(),
             sigma_bar: wall.sigma_bar_over_sigma(),
             cap,
@@ -319,44 +477,110 @@ impl BumpyBoundary {
                     s.add(w, u, t, v2, bb, &cf);
                 }
             }
-            XiMethod::Adaptive(q) => {
-                let mut out = [0.0; 8];
-                for (i, o) in out.iter_mut().enumerate() {
-                    let mut fail = None;
-                    let val = q.integrate(0.0, PI / 2.0, |xi| {
-                        let c = xi.cos();
-                        let u = c * c;
+            XiMethod::Adaptive(q) => s = self.adaptive_sums(q, t)?,
+            XiMethod::Guarded { rungs, fallback, .. } => match self.rung(rungs, t) {
+                Some(r) => {
+                    let w = 2.0 * PI / r.nodes as f64;
+                    for &u in &r.u {
                         let bb = v1 * u + v3 * (1.0 - u);
-                        match self.cap.functions((v2 - bb) / (t + bb)) {
-                            Ok(cf) => {
-                                let mut one = XiSums::default();
-                                one.add(4.0, u, t, v2, bb, &cf);
-                                one.component(i)
-                            }
-                            Err(e) => {
-                                fail = Some(e);
-                                0.0
-                            }
-                        }
-                    });
-                    if let Some(e) = fail {
-                        return Err(e.into());
+                        let cf = self.cap.functions((v2 - bb) / (t + bb))?;
+                        s.add(w, u, t, v2, bb, &cf);
                     }
-                    *o = val?;
                 }
-                s = XiSums {
-                    a1: out[0],
-                    a2: out[1],
-                    a3: out[2],
-                    x0: out[3],
-                    y1: out[4],
-                    y3: out[5],
-                    f: out[6],
-                    d: out[7],
-                };
-            }
+                None => s = self.adaptive_sums(fallback, t)?,
+            },
         }
         Ok(s)
+    }
+
+    /// The guard's choice at temperature `t` (`# Accuracy` on [`BumpyBoundary::with_preset`]).
+    fn pick(&self, t: f64) -> XiPick<'_> {
+        match &self.method {
+            XiMethod::Guarded { rungs, fallback, .. } => self
+                .rung(rungs, t)
+                .map_or(XiPick::Fallback(fallback), XiPick::Rung),
+            _ => XiPick::Fixed,
+        }
+    }
+
+    /// The first rung whose a-priori estimate ρ^(−2N) meets the preset's tolerance at `t`;
+    /// `None`: the adaptive fallback.
+    #[inline]
+    fn rung<'a>(&self, rungs: &'a [Rung], t: f64) -> Option<&'a Rung> {
+        // `sing` is always present with a guarded method (non-axisymmetric B).
+        let rm1 = self.sing.map_or(0.0, |s| s.rho_minus_one(t));
+        rungs.iter().find(|r| rm1 >= r.min_rho_m1)
+    }
+
+    /// The convergence factor ρ > 1 of the periodic ξ-rule at temperature `t` (error
+    /// ≈ ρ^(−2N); `# Accuracy` on [`BumpyBoundary::with_preset`]); `None` when **B** is
+    /// isotropic or axisymmetric (no ξ-quadrature). May be +∞ (b* far from the b-range).
+    pub fn xi_convergence_factor(&self, t: f64) -> Option<f64> {
+        self.sing.map(|s| 1.0 + s.rho_minus_one(t))
+    }
+
+    /// The ξ-rule that [`BumpyBoundary::xi_sums`] and [`BumpyBoundary::rates`] use at
+    /// temperature `t`: for a preset the guard's choice (a [`Rule::Periodic`] of the ladder or
+    /// the adaptive fallback), for [`BumpyBoundary::with_rule`] the rule given; `None` when no
+    /// ξ-quadrature is needed (isotropic or axisymmetric **B**).
+    pub fn xi_rule_at(&self, t: f64) -> Option<Rule> {
+        match (&self.method, self.pick(t)) {
+            (XiMethod::Isotropic { .. } | XiMethod::Axisymmetric, _) => None,
+            (_, XiPick::Rung(r)) => Some(Rule::Periodic { nodes: r.nodes }),
+            (
+                _,
+                XiPick::Fallback(Quadrature::Adaptive {
+                    abs_tol,
+                    rel_tol,
+                    max_intervals,
+                }),
+            ) => Some(Rule::Adaptive {
+                abs_tol: *abs_tol,
+                rel_tol: *rel_tol,
+                max_intervals: *max_intervals,
+            }),
+            _ => Some(self.rule),
+        }
+    }
+
+    /// The eight ξ-integrals by the adaptive rule `q`, one integral each.
+    fn adaptive_sums(&self, q: &Quadrature, t: f64) -> Result<XiSums, BoundaryError> {
+        let b = self.vib.b();
+        let (v1, v2, v3) = (b[0][0], b[1][1], b[2][2]);
+        let mut out = [0.0; 8];
+        for (i, o) in out.iter_mut().enumerate() {
+            let mut fail = None;
+            let val = q.integrate(0.0, PI / 2.0, |xi| {
+                let c = xi.cos();
+                let u = c * c;
+                let bb = v1 * u + v3 * (1.0 - u);
+                match self.cap.functions((v2 - bb) / (t + bb)) {
+                    Ok(cf) => {
+                        let mut one = XiSums::default();
+                        one.add(4.0, u, t, v2, bb, &cf);
+                        one.component(i)
+                    }
+                    Err(e) => {
+                        fail = Some(e);
+                        0.0
+                    }
+                }
+            });
+            if let Some(e) = fail {
+                return Err(e.into());
+            }
+            *o = val?;
+        }
+        Ok(XiSums {
+            a1: out[0],
+            a2: out[1],
+            a3: out[2],
+            x0: out[3],
+            y1: out[4],
+            y3: out[5],
+            f: out[6],
+            d: out[7],
+        })
     }
 
     /// The normal vibration bracket of eq. (3.23): T + V₂² + (s²/2)[(V₁² + V₃²)/2 − V₂²] (exact
@@ -445,22 +669,63 @@ impl BumpyBoundary {
         Ok(Rates { m, f, d })
     }
 
-    fn xi_method_text(&self) -> String {
+    /// How the ξ-integrals are evaluated, for `describe`; with `t`, the rule chosen at that T
+    /// and its a-priori error estimate.
+    fn xi_method_text(&self, t: Option<f64>) -> String {
+        const SYM: &str = "over xi in [0, pi/2], x4 by symmetry";
+        let periodic = |n: usize| format!("midpoint (Gauss-Chebyshev in cos 2xi) N = {n} {SYM}");
+        let adaptive = |q: &Quadrature| match q {
+            Quadrature::Adaptive { rel_tol, abs_tol, .. } => {
+                format!("adaptive G7/K15 {SYM} (rel {rel_tol:e}, abs {abs_tol:e})")
+            }
+            _ => format!("adaptive {SYM}"),
+        };
+        let rho_m1 = t.and_then(|t| self.sing.map(|s| s.rho_minus_one(t)));
         match &self.method {
             XiMethod::Isotropic { .. } => "closed form (isotropic B: R = 0, no xi-quadrature)".into(),
             XiMethod::Axisymmetric => "closed form (V1^2 = V3^2: R independent of xi)".into(),
-            XiMethod::Legendre { order, .. } => {
-                format!("Gauss-Legendre n = {order} over xi in [0, pi/2], x4 by symmetry")
+            XiMethod::Legendre { order, .. } => format!("Gauss-Legendre n = {order} {SYM}"),
+            XiMethod::Periodic { nodes, .. } => match rho_m1 {
+                Some(r) => format!(
+                    "{} (fixed rule, unguarded: a-priori error rho^-2N = {:.1e}, rho = {:.4})",
+                    periodic(*nodes),
+                    periodic_estimate(r, *nodes),
+                    1.0 + r
+                ),
+                None => periodic(*nodes),
+            },
+            XiMethod::Adaptive(q) => adaptive(q),
+            XiMethod::Guarded { tol, rungs, fallback } => {
+                let first = rungs.first().map_or(0, |r| r.nodes);
+                let last = rungs.last().map_or(0, |r| r.nodes);
+                match (t.map(|t| self.pick(t)), rho_m1) {
+                    (Some(XiPick::Rung(r)), Some(rm1)) => format!(
+                        "{} (a-priori error rho^-2N = {:.1e} <= {tol:e}, rho = {:.4}{})",
+                        periodic(r.nodes),
+                        periodic_estimate(rm1, r.nodes),
+                        1.0 + rm1,
+                        if r.nodes > first {
+                            format!("; N raised from {first}")
+                        } else {
+                            String::new()
+                        }
+                    ),
+                    (Some(XiPick::Fallback(q)), Some(rm1)) => format!(
+                        "{} (fallback: the midpoint rule would need N > {last} for {tol:e}, \
+                         rho = {:.6}, rho^-{} = {:.1e})",
+                        adaptive(q),
+                        1.0 + rm1,
+                        2 * last,
+                        periodic_estimate(rm1, last)
+                    ),
+                    _ => format!(
+                        "{}; N raised up to {last}, else {}, where the a-priori error \
+                         rho^-2N exceeds {tol:e}",
+                        periodic(first),
+                        adaptive(fallback)
+                    ),
+                }
             }
-            XiMethod::Periodic { nodes, .. } => {
-                format!(
-                    "midpoint (Gauss-Chebyshev in cos 2xi) N = {nodes} over xi in [0, pi/2], x4 by symmetry"
-                )
-            }
-            XiMethod::Adaptive(Quadrature::Adaptive { rel_tol, abs_tol, .. }) => {
-                format!("adaptive G7/K15 over xi in [0, pi/2] (rel {rel_tol:e}, abs {abs_tol:e}), x4")
-            }
-            XiMethod::Adaptive(_) => "adaptive over xi".into(),
         }
     }
 
@@ -476,7 +741,7 @@ impl BumpyBoundary {
     }
 
     fn describe_impl(&self, flow: Option<&FlowState>) -> ModelDescription {
-        let xi = self.xi_method_text();
+        let xi = self.xi_method_text(flow.map(|f| f.temperature));
         let b = self.vib.b();
         let mut terms = vec![Term {
             name: "normal stress and vibration term of M",
@@ -557,9 +822,11 @@ impl BumpyBoundary {
     }
 }
 
-/// The ξ-rule of a preset: the periodic (midpoint) rule, N measured on the verification grid
-/// (the ξ-integrands are functions of cos²ξ, so it is Gauss–Chebyshev in cos 2ξ and needs
+/// The first ξ-rule of a preset: the periodic (midpoint) rule, N measured on the verification
+/// grid (the ξ-integrands are functions of cos²ξ, so it is Gauss–Chebyshev in cos 2ξ and needs
 /// fewer nodes than Gauss–Legendre, [`geometry::quad::Periodic`]); Accurate is adaptive.
+/// [`BumpyBoundary::with_preset`] adds the accuracy guard (ladder and adaptive fallback,
+/// `# Accuracy`); `with_rule(.., xi_rule(preset))` is this fixed rule, unguarded.
 pub fn xi_rule(preset: Preset) -> Rule {
     match preset {
         Preset::Fast => Rule::Periodic { nodes: FAST_XI_ORDER },

@@ -7,3 +7,4 @@ mod grid;
 mod incline;
 mod props;
 mod scene;
+mod xi_accuracy;
