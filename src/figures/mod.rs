@@ -5,6 +5,7 @@
 //! The test `tests/figures.rs` runs the same checks and pins each table with an insta snapshot.
 
 mod foundation;
+pub mod svg;
 
 use std::fmt::Write as _;
 

@@ -2,7 +2,6 @@
 //! figure of the registry in `granbc::figures`; `cargo xtask verify` runs the full verification
 //! grids of the transfer rates against their defining integrals.
 
-mod svg;
 mod verify;
 
 use anyhow::{Context, Result, bail};
@@ -96,7 +95,7 @@ fn figures(args: &[String]) -> Result<()> {
             let j = serde_json::to_string_pretty(&json(&table, fig.caption))?;
             std::fs::write(dir.join(format!("{}.json", fig.id)), j + "\n")?;
             if let Some(plot) = &table.plot {
-                std::fs::write(dir.join(format!("{}.svg", fig.id)), svg::render(&table, plot))?;
+                std::fs::write(dir.join(format!("{}.svg", fig.id)), granbc::figures::svg::render(&table, plot))?;
             }
         }
         index.push((

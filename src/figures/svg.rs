@@ -1,6 +1,6 @@
-//! A small dependency-free SVG line plot.
+//! A small dependency-free SVG line plot of a [`Table`] (pure: returns the SVG text).
 
-use granbc::figures::{PlotSpec, Table};
+use super::{PlotSpec, Table};
 use std::fmt::Write as _;
 
 const W: f64 = 720.0;
