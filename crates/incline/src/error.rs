@@ -1,0 +1,134 @@
+//! The incline layer's error type.
+
+use boundary::BoundaryError;
+use geometry::GeometryError;
+use kinetic::KineticError;
+use solve::SolveError;
+use std::convert::Infallible;
+
+/// Why a scene is invalid or a steady flow could not be computed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum InclineError {
+    /// A scene value outside its allowed range; `key` is the scene key (`flow.phi_deg`, …).
+    #[error("scene key `{key}` = {value} is outside the allowed range {range}")]
+    OutOfRange {
+        /// The scene key, as written in a scene file.
+        key: &'static str,
+        /// The rejected value.
+        value: f64,
+        /// The allowed range.
+        range: &'static str,
+    },
+    /// Keys that must be given together, or exactly one of which must be given.
+    #[error("scene keys {keys}: {reason}")]
+    KeyChoice {
+        /// The keys involved.
+        keys: &'static str,
+        /// What is required.
+        reason: &'static str,
+    },
+    /// A vibration with B₂₃ ≠ 0: the x₃-balance of §4.2 needs M₃ = 0, hence B₂₃ = 0 by (3.23),
+    /// and (4.20) is written for that case.
+    #[error(
+        "vibration has B23 = {b23} (in units of sigma g): a steady parallel flow needs M_3 = 0, which by eq. (3.23) requires B23 = 0 (section 4.2; eq. (4.20) assumes it)"
+    )]
+    B23NonZero {
+        /// The rejected B₂₃/(σg).
+        b23: f64,
+    },
+    /// The solid fraction reached the packing limit ν_m (guard: 1 − ν/ν_m below
+    /// [`crate::model::PACKING_GUARD`]) before the requested hold-up.
+    #[error(
+        "the integration from the free surface reached random close packing (nu = {nu}, nu_m = {nu_m}) at depth {depth} with hold-up {mass} (target {target})"
+    )]
+    ReachedPacking {
+        /// Depth below the free surface.
+        depth: f64,
+        /// Solid fraction reached.
+        nu: f64,
+        /// ν_m.
+        nu_m: f64,
+        /// Hold-up accumulated.
+        mass: f64,
+        /// The hold-up that was to be reached.
+        target: f64,
+    },
+    /// The integration ended (range limit) before the hold-up target was reached.
+    #[error("the hold-up {target} was not reached: {mass} at depth {depth}")]
+    HoldupNotReached {
+        /// Depth reached.
+        depth: f64,
+        /// Hold-up reached.
+        mass: f64,
+        /// The target.
+        target: f64,
+    },
+    /// No steady state: the base residual of §4.3 has no sign change on the searched range of
+    /// the free-surface temperature.
+    #[error(
+        "no steady state in range: the base energy residual has no sign change for w_top in [{w_min}, {w_max}] ({evaluated} of {points} scan points evaluated; residual from {r_first} to {r_last}) at phi = {phi_deg} deg"
+    )]
+    NoSteadyState {
+        /// Lower end of the searched w_top range.
+        w_min: f64,
+        /// Upper end.
+        w_max: f64,
+        /// Scan points.
+        points: usize,
+        /// Scan points at which the residual could be evaluated.
+        evaluated: usize,
+        /// Residual at the first evaluated point (NaN if none).
+        r_first: f64,
+        /// Residual at the last evaluated point (NaN if none).
+        r_last: f64,
+        /// Inclination (degrees).
+        phi_deg: f64,
+    },
+    /// With a prescribed free-surface temperature: no depth at which the base conditions
+    /// (4.20), (4.22) hold, down to the hold-up `m_max` or the packing guard.
+    #[error(
+        "no steady state for w_top = {w_top}: the base energy residual has no sign change down to hold-up {mass} (m_max = {m_max}, depth {depth})"
+    )]
+    NoBase {
+        /// The prescribed w_top.
+        w_top: f64,
+        /// Hold-up reached by the integration.
+        mass: f64,
+        /// The largest hold-up searched.
+        m_max: f64,
+        /// Depth reached.
+        depth: f64,
+    },
+    /// The base residual vanishes identically (e = e_w = 1 with no vibration on a horizontal
+    /// bed: no energy is supplied or dissipated, so the temperature is undetermined).
+    #[error(
+        "the base energy residual vanishes for every w_top (no energy supply or dissipation): the temperature is undetermined"
+    )]
+    Indeterminate,
+    /// A closure error.
+    #[error(transparent)]
+    Kinetic(#[from] KineticError),
+    /// A boundary-condition error.
+    #[error(transparent)]
+    Boundary(#[from] BoundaryError),
+    /// A geometry error (bumpy wall).
+    #[error(transparent)]
+    Geometry(#[from] GeometryError),
+    /// An invalid solver setting.
+    #[error(transparent)]
+    SolverConfig(#[from] SolveError<Infallible>),
+    /// An integration or root-finding failure; the inner error carries the system's error.
+    #[error("solver: {0}")]
+    Solver(#[source] Box<SolveError<InclineError>>),
+}
+
+impl From<SolveError<InclineError>> for InclineError {
+    fn from(e: SolveError<InclineError>) -> Self {
+        match e {
+            // The system's own error is reported as itself, not wrapped.
+            SolveError::System(inner) => inner,
+            other => InclineError::Solver(Box::new(other)),
+        }
+    }
+}

@@ -1,0 +1,487 @@
+//! The assembled model of a scene and the shooting of §4.3.
+//!
+//! # The column equations, eqs. (4.8), (4.9), (4.12), (4.13), (4.23)
+//! With S/P = tan φ everywhere (4.15; integrating (4.1)–(4.2) from the free surface gives
+//! S = sin φ ∫ν, P = cos φ ∫ν plus the tiny free-surface pressure), the layer is integrated
+//! downward in the depth z = Y_surface − Y from the free surface, where ν = ν_top, H = 0
+//! (4.16) and w = w_top. The state is
+//!
+//! | index | variable | d/dz |
+//! |---|---|---|
+//! | 0 | x = ln(ν/(ν_m − ν)) | −ν'·ν_m/(ν(ν_m − ν)), ν' of (4.12) |
+//! | 1 | ln w | −H, (4.8) |
+//! | 2 | H = w'/w | −H' of (4.9) (χ² sign corrected) |
+//! | 3 | m = ∫ν dz | ν, (4.23) |
+//! | 4 | U = ∫u' dz | u' of (4.13) |
+//! | 5 | ∫νU dz | νU |
+//! | 6 | ∫Γ dz | Γ of (4.7) |
+//! | 7 | ∫S u' dz | tan φ·P·u' |
+//! | 8 | ∫w dz | w |
+//! | 9 | ∫νw dz | νw |
+//!
+//! (primes are d/dY). The logit of ν and ln w keep ν ∈ (0, ν_m) and w > 0 for every finite
+//! state, so a trial step of the integrator can never leave the closure's domain; a guard
+//! event stops the integration when 1 − ν/ν_m falls below [`PACKING_GUARD`].
+//!
+//! The velocity needs no second pass: u(Y) = u_base + ∫₀^Y u' dY with u_base = −v (U = 0 at
+//! the base, v = U − u the slip) is u(z) = −v + U(z_b) − U(z) at depth z, and
+//! ṁ = ∫νu dY (4.24) = (−v + U(z_b)) m_t − ∫νU dz. This is the integration of (4.13) from the
+//! base upward, done on the same steps.
+//!
+//! # Base conditions and residual
+//! At the base (where m = m_t, or where the residual vanishes when w_top is prescribed) the
+//! slip v follows from (4.20) (last factor 1) and the required w' from (4.22) (no leading
+//! minus), both from `boundary::bumpy`; the shooting residual is
+//! r = H_base − w'_(4.22)/w_base, the integrated H minus the one the energy balance at the base
+//! requires.
+
+use boundary::FlowState;
+use boundary::bumpy::BumpyBoundary;
+use kinetic::{Coefficients, JenkinsRichman, Restitution};
+use solve::ode::{Method, OdeConfig, OdeSystem, Trajectory, integrate};
+use solve::root::RootConfig;
+
+use crate::InclineError;
+use crate::scene::{MethodName, PresetName, Scene, Target};
+
+/// Number of state components of the column ODE (module docs).
+pub const N_STATE: usize = 10;
+/// The integration stops when 1 − ν/ν_m falls below this (the closure is evaluated to about
+/// 2⁻⁵³ of ν_m; 1e-10 leaves six digits of 1 − ν/ν_m).
+pub const PACKING_GUARD: f64 = 1e-10;
+/// The logit x = ln(ν/(ν_m − ν)) at [`PACKING_GUARD`]: ln((1 − g)/g).
+const X_GUARD: f64 = 23.025_850_929_840_457;
+
+/// Solver settings actually used (recorded in every result).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolverRecord {
+    /// The preset named in the scene.
+    pub preset: PresetName,
+    /// The ODE method and tolerances.
+    pub ode: OdeConfig,
+    /// The root-finder settings.
+    pub root: RootConfig,
+    /// The boundary's ξ-quadrature preset.
+    pub xi_preset: geometry::quad::Preset,
+    /// The w_top range scanned for brackets.
+    pub w_range: (f64, f64),
+    /// Scan points.
+    pub scan_points: usize,
+    /// Log-spaced scan.
+    pub scan_log: bool,
+    /// ν at the free surface.
+    pub nu_top: f64,
+    /// Mass fraction defining β.
+    pub mass_fraction: f64,
+}
+
+/// A scene assembled and validated: closure, restitution, boundary and solver settings.
+#[derive(Debug, Clone)]
+pub struct Model {
+    pub(crate) scene: Scene,
+    pub(crate) closure: JenkinsRichman,
+    pub(crate) nu_m: f64,
+    pub(crate) e: Restitution,
+    pub(crate) boundary: BumpyBoundary,
+    pub(crate) phi: f64,
+    pub(crate) sin_phi: f64,
+    pub(crate) cos_phi: f64,
+    pub(crate) tan_phi: f64,
+    pub(crate) target: Target,
+    pub(crate) record: SolverRecord,
+}
+
+/// The state at the base of one shot and the base conditions evaluated there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BaseState {
+    /// Depth of the base below the free surface (the total integrated depth).
+    pub depth: f64,
+    /// ν at the base.
+    pub nu: f64,
+    /// w at the base.
+    pub w: f64,
+    /// H = w'/w at the base from the integration.
+    pub h: f64,
+    /// Slip v = U − u from (4.20) (U = 0, so u_base = −v).
+    pub slip: f64,
+    /// w' required by (4.22) at that slip.
+    pub w_prime_required: f64,
+    /// Residual r = H − w'_required/w.
+    pub residual: f64,
+    /// The state vector at the base.
+    pub(crate) y: [f64; N_STATE],
+}
+
+/// One integration from the free surface.
+#[derive(Debug, Clone)]
+pub struct Shot {
+    /// w at the free surface.
+    pub w_top: f64,
+    /// The trajectory (depth z from the free surface), with dense output.
+    pub trajectory: Trajectory<N_STATE>,
+    /// Why it stopped.
+    pub stop: StopReason,
+    /// ν_m of the closure (to decode the logit state).
+    pub(crate) nu_m: f64,
+}
+
+/// Why an integration from the free surface stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StopReason {
+    /// The hold-up target was reached (event m = target).
+    Target,
+    /// 1 − ν/ν_m fell below [`PACKING_GUARD`].
+    Packing,
+    /// ν fell below [`DILUTION_FACTOR`]·ν_top below the surface: the temperature diverges with
+    /// depth and the hold-up saturates below the target.
+    Diluted,
+    /// The depth limit [`Model::max_depth`] was reached.
+    DepthLimit,
+}
+
+/// The integration stops (as [`StopReason::Diluted`]) when ν falls below this multiple of
+/// ν_top: a column whose temperature grows so fast with depth that ν decays 1000-fold adds
+/// no more mass (observed: the hold-up then saturates, e.g. at 19.3 for w_top = 1e-3 in the
+/// Fig. 4.2 bed).
+pub const DILUTION_FACTOR: f64 = 1e-3;
+
+/// The column ODE of the module docs, in the depth z.
+pub(crate) struct Column<'a> {
+    pub model: &'a Model,
+    pub target_mass: f64,
+}
+
+impl Model {
+    /// Validates the scene and assembles closure, boundary (with the preset's ξ-rule) and
+    /// solver settings.
+    ///
+    /// # Errors
+    /// Everything [`Scene::validate`] reports, and invalid solver overrides
+    /// ([`InclineError::SolverConfig`]).
+    pub fn new(scene: &Scene) -> Result<Self, InclineError> {
+        let parts = scene.parts()?;
+        let s = &scene.solver;
+        let preset = s.preset;
+        let boundary = BumpyBoundary::with_preset(parts.wall, parts.e_w, parts.vibration, preset.quad())?
+            .with_closure(parts.closure);
+        let mut ode = OdeConfig::preset(preset.solve());
+        let base_steps = match ode.method {
+            Method::DormandPrince { max_steps, .. } | Method::Rk4 { max_steps, .. } => max_steps,
+        };
+        let max_steps = s.max_steps.unwrap_or(base_steps);
+        ode.method = match (s.method, ode.method) {
+            (Some(MethodName::Rk4), _) => Method::Rk4 {
+                step: s.step.unwrap_or(match preset {
+                    PresetName::Fast => 0.05,
+                    PresetName::Default => 0.01,
+                    PresetName::Accurate => 0.002,
+                }),
+                max_steps: s.max_steps.unwrap_or(10_000_000),
+            },
+            (
+                _,
+                Method::DormandPrince {
+                    rtol,
+                    atol,
+                    initial_step,
+                    ..
+                },
+            ) => Method::DormandPrince {
+                rtol: s.rtol.unwrap_or(rtol),
+                atol: s.atol.unwrap_or(atol),
+                initial_step,
+                max_steps,
+            },
+            (_, m) => m,
+        };
+        ode.validate()?;
+        let mut root = RootConfig::preset(preset.solve());
+        if let Some(t) = s.root_x_tol {
+            root.x_tol = t;
+        }
+        root.validate()?;
+        let phi = parts.phi;
+        Ok(Model {
+            scene: scene.clone(),
+            closure: parts.closure,
+            nu_m: parts.closure.nu_m(),
+            e: parts.e,
+            boundary,
+            phi,
+            sin_phi: phi.sin(),
+            cos_phi: phi.cos(),
+            tan_phi: phi.tan(),
+            target: parts.target,
+            record: SolverRecord {
+                preset,
+                ode,
+                root,
+                xi_preset: preset.quad(),
+                w_range: (s.w_top_min, s.w_top_max),
+                scan_points: s.scan_points,
+                scan_log: s.scan_log,
+                nu_top: scene.flow.nu_top,
+                mass_fraction: scene.flow.mass_fraction,
+            },
+        })
+    }
+
+    /// The scene this model was built from.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// The assembled bumpy boundary.
+    pub fn boundary(&self) -> &BumpyBoundary {
+        &self.boundary
+    }
+
+    /// The solver settings used.
+    pub fn solver_record(&self) -> &SolverRecord {
+        &self.record
+    }
+
+    /// The target (hold-up or free-surface temperature).
+    pub fn target(&self) -> Target {
+        self.target
+    }
+
+    /// Inclination φ in radians.
+    pub fn phi(&self) -> f64 {
+        self.phi
+    }
+
+    /// True for a horizontal bed (φ = 0, §4.4): S = 0 everywhere, u' = 0, uniform velocity.
+    pub fn is_horizontal(&self) -> bool {
+        self.tan_phi == 0.0
+    }
+
+    /// The closure.
+    pub fn closure(&self) -> &JenkinsRichman {
+        &self.closure
+    }
+
+    /// The restitution e between flow particles.
+    pub fn restitution(&self) -> Restitution {
+        self.e
+    }
+
+    /// sin φ, cos φ, tan φ.
+    pub fn trig(&self) -> (f64, f64, f64) {
+        (self.sin_phi, self.cos_phi, self.tan_phi)
+    }
+
+    /// Largest depth integrated for a free-surface temperature `w_top` and hold-up target
+    /// `mass`: the scene's `solver.max_depth`, else 100 times the depth an isothermal column
+    /// at w_top needs, (w²/cos φ)·ln(1 + m cos φ/(ν_top w²)) + m/ν_m (a temperature rising
+    /// downward lengthens the scale height; the factor 100 is a margin, the integrator's
+    /// adaptive steps make it cheap).
+    pub fn max_depth(&self, w_top: f64, mass: f64) -> f64 {
+        if let Some(d) = self.scene.solver.max_depth {
+            return d;
+        }
+        let w2 = w_top * w_top;
+        let c = self.cos_phi;
+        let nu_top = self.record.nu_top;
+        100.0 * ((w2 / c) * (1.0 + mass * c / (nu_top * w2)).ln() + mass / self.nu_m + 1.0)
+    }
+
+    /// ν from the logit state x = ln(ν/(ν_m − ν)), and ν_m − ν.
+    #[inline]
+    pub(crate) fn nu_of(&self, x: f64) -> (f64, f64) {
+        let nu = self.nu_m / (1.0 + (-x).exp());
+        let gap = self.nu_m / (1.0 + x.exp());
+        (nu, gap)
+    }
+
+    /// The initial state at the free surface: ν = ν_top, w = w_top, H = 0, integrals 0.
+    pub(crate) fn top_state(&self, w_top: f64) -> [f64; N_STATE] {
+        let nu_top = self.record.nu_top;
+        let mut y = [0.0; N_STATE];
+        y[0] = (nu_top / (self.nu_m - nu_top)).ln();
+        y[1] = w_top.ln();
+        y
+    }
+
+    /// ν, w, H from a state vector.
+    #[inline]
+    pub(crate) fn fields(&self, y: &[f64; N_STATE]) -> (f64, f64, f64) {
+        (self.nu_of(y[0]).0, y[1].exp(), y[2])
+    }
+
+    /// Integrates from the free surface at `w_top` down to hold-up `mass` (event m = mass,
+    /// located on the dense output), to the packing guard, to the dilution stop or to the
+    /// depth limit ([`Shot::stop`] says which).
+    ///
+    /// # Errors
+    /// Closure and solver errors.
+    pub fn shoot_to_mass(&self, w_top: f64, mass: f64) -> Result<Shot, InclineError> {
+        if !(w_top.is_finite() && w_top > 0.0) {
+            return Err(InclineError::OutOfRange {
+                key: "w_top",
+                value: w_top,
+                range: "(0, inf)",
+            });
+        }
+        let col = Column {
+            model: self,
+            target_mass: mass,
+        };
+        let nu_low = DILUTION_FACTOR * self.record.nu_top;
+        let x_low = (nu_low / (self.nu_m - nu_low)).ln();
+        let event = |_z: f64, y: &[f64; N_STATE]| (mass - y[3]).min(X_GUARD - y[0]).min(y[0] - x_low);
+        let z_max = self.max_depth(w_top, mass);
+        let trajectory = integrate(
+            &col,
+            0.0,
+            self.top_state(w_top),
+            z_max,
+            &self.record.ode,
+            Some(&event),
+        )?;
+        let stop = match trajectory.event {
+            Some((_, y)) => {
+                let (a, b, c) = (mass - y[3], X_GUARD - y[0], y[0] - x_low);
+                if a <= b && a <= c {
+                    StopReason::Target
+                } else if b <= c {
+                    StopReason::Packing
+                } else {
+                    StopReason::Diluted
+                }
+            }
+            None => StopReason::DepthLimit,
+        };
+        Ok(Shot {
+            w_top,
+            trajectory,
+            stop,
+            nu_m: self.nu_m,
+        })
+    }
+
+    /// The base conditions at depth `z` of a state `y`: slip from (4.20), w' from (4.22) and
+    /// the residual r = H − w'_(4.22)/w.
+    ///
+    /// # Errors
+    /// Closure and boundary errors (e.g. an unrepresentable slip).
+    pub fn base_state(&self, z: f64, y: &[f64; N_STATE]) -> Result<BaseState, InclineError> {
+        let (nu, w, h) = self.fields(y);
+        let co = self.closure.eval(nu)?;
+        let slip = self.boundary.slip_from_tangential_balance(&co, w, self.tan_phi)?;
+        let w_prime_required = self
+            .boundary
+            .dw_dy_from_energy_balance(&co, w, slip, self.tan_phi)?;
+        Ok(BaseState {
+            depth: z,
+            nu,
+            w,
+            h,
+            slip,
+            w_prime_required,
+            residual: h - w_prime_required / w,
+            y: *y,
+        })
+    }
+
+    /// The shooting residual r(w_top) for a prescribed hold-up m_t (§4.3): integrate to
+    /// m = m_t and evaluate r = H − w'_(4.22)/w there.
+    ///
+    /// # Errors
+    /// [`InclineError::ReachedPacking`] if the column reaches the packing guard before m_t;
+    /// integration, closure and boundary errors.
+    pub fn residual_for_holdup(&self, w_top: f64, m_t: f64) -> Result<(Shot, BaseState), InclineError> {
+        let shot = self.shoot_to_mass(w_top, m_t)?;
+        let traj = &shot.trajectory;
+        let (z, y) = match (traj.xs.last(), traj.ys.last()) {
+            (Some(z), Some(y)) => (*z, *y),
+            _ => {
+                return Err(InclineError::HoldupNotReached {
+                    depth: 0.0,
+                    mass: 0.0,
+                    target: m_t,
+                });
+            }
+        };
+        match shot.stop {
+            StopReason::Target => {}
+            StopReason::Packing => {
+                let (nu, _, _) = self.fields(&y);
+                return Err(InclineError::ReachedPacking {
+                    depth: z,
+                    nu,
+                    nu_m: self.nu_m,
+                    mass: y[3],
+                    target: m_t,
+                });
+            }
+            StopReason::Diluted | StopReason::DepthLimit => {
+                return Err(InclineError::HoldupNotReached {
+                    depth: z,
+                    mass: y[3],
+                    target: m_t,
+                });
+            }
+        }
+        let base = self.base_state(z, &y)?;
+        Ok((shot, base))
+    }
+
+    /// The flow state at the base for `boundary::bumpy::BumpyBoundary::rates`: ν, T = w², slip
+    /// (v, 0, 0) and ∂u₁/∂x₂ = u' of (4.13).
+    pub(crate) fn base_flow(&self, base: &BaseState) -> Result<(FlowState, Coefficients), InclineError> {
+        let co = self.closure.eval(base.nu)?;
+        let du = if self.is_horizontal() {
+            0.0
+        } else {
+            co.du_dy(base.w, self.tan_phi)?
+        };
+        let mut g = [[0.0; 3]; 3];
+        g[0][1] = du;
+        Ok((
+            FlowState {
+                nu: base.nu,
+                temperature: base.w * base.w,
+                slip: [base.slip, 0.0, 0.0],
+                grad_u: if du != 0.0 { Some(g) } else { None },
+            },
+            co,
+        ))
+    }
+}
+
+impl OdeSystem<N_STATE> for Column<'_> {
+    type Error = InclineError;
+
+    fn rhs(&self, z: f64, y: &[f64; N_STATE]) -> Result<[f64; N_STATE], InclineError> {
+        let m = self.model;
+        let (nu, gap) = m.nu_of(y[0]);
+        if gap.is_nan() || gap <= PACKING_GUARD * 1e-3 * m.nu_m {
+            // A trial step far past the guard event; the integrator cannot continue here.
+            return Err(InclineError::ReachedPacking {
+                depth: z,
+                nu,
+                nu_m: m.nu_m,
+                mass: y[3],
+                target: self.target_mass,
+            });
+        }
+        let w = y[1].exp();
+        let h = y[2];
+        let co = m.closure.eval(nu)?;
+        // d/dz = −d/dY.
+        let dnu = co.dnu_dy(w, h, m.cos_phi)?;
+        let dh = co.dh_dy(w, h, m.cos_phi, m.e, m.tan_phi)?;
+        // dx/dν = ν_m/(ν(ν_m − ν)) = 1/ν + 1/(ν_m − ν).
+        let dx = -dnu * (1.0 / nu + 1.0 / gap);
+        let gamma = co.dissipation(w, m.e)?;
+        let (du, s_du) = if m.tan_phi == 0.0 {
+            // Horizontal bed, §4.4: S = 0, u' = 0; no velocity ODE.
+            (0.0, 0.0)
+        } else {
+            let du = co.du_dy(w, m.tan_phi)?;
+            (du, m.tan_phi * co.pressure(w)? * du)
+        };
+        Ok([dx, -h, -dh, nu, du, nu * y[4], gamma, s_du, w, nu * w])
+    }
+}

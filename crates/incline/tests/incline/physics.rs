@@ -1,0 +1,360 @@
+//! Physics checks, trends and extremes.
+
+use incline::scene::{MethodName, PresetName, StatisticalVibration};
+use incline::{InclineError, Model, Scene, SteadyFlows, checks};
+use solve::ode::Method;
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_6};
+
+fn normal(alpha: f64, vn2: f64) -> StatisticalVibration {
+    // V_t² = 0 (Figs. 4.2-4.4): the rest is in τ.
+    StatisticalVibration {
+        alpha,
+        vt2: 0.0,
+        vn2,
+        vtau2: 3.0 - vn2,
+        ..Default::default()
+    }
+}
+
+fn solve(scene: &Scene) -> (Model, Result<SteadyFlows, InclineError>) {
+    let m = Model::new(scene).unwrap();
+    let r = m.solve();
+    (m, r)
+}
+
+fn rtol(model: &Model) -> f64 {
+    match model.solver_record().ode.method {
+        Method::DormandPrince { rtol, .. } => rtol,
+        Method::Rk4 { step, .. } => step.powi(4),
+    }
+}
+
+/// Global energy balance (from (4.3)) and hold-up (4.23) on a grid of scenes. Rule: the
+/// integrals are carried by the ODE with relative tolerance rtol over O(100-300) steps, so
+/// the balance holds to 1e3·rtol relative; the rates-based base supply equals the integrated
+/// flux −q(0) (the root of (4.22)) to the same bound; the event puts m on m_t to 1e-12·m_t.
+#[test]
+fn energy_balance_and_holdup_on_a_grid() {
+    let scenes = [
+        Scene::simple(0.9, 0.9, FRAC_PI_6, normal(2.0, 3.0), 0.0, 2.5),
+        Scene::simple(0.9, 0.9, FRAC_PI_6, normal(2.0, 1.0), 0.0, 5.0),
+        Scene::simple(0.8, 0.95, 1.0, normal(1.0, 2.0), 0.0, 10.0),
+        Scene::simple(0.9, 0.9, FRAC_PI_6, StatisticalVibration::default(), 13.5, 6.6),
+        Scene::simple(0.9, 0.9, FRAC_PI_6, normal(1.0, 3.0), 13.5, 6.6),
+        Scene::simple(
+            0.9,
+            0.9,
+            std::f64::consts::FRAC_PI_3,
+            StatisticalVibration {
+                alpha: 2.0,
+                vt2: 1.5,
+                vn2: 1.5,
+                vtau2: 0.0,
+                zeta_deg: Some(180.0),
+                ..Default::default()
+            },
+            5.0,
+            6.77,
+        ),
+    ];
+    let mut count = 0;
+    for scene in &scenes {
+        let (model, flows) = solve(scene);
+        let flows = flows.unwrap_or_else(|e| panic!("{e}"));
+        let tol = 1e3 * rtol(&model);
+        for s in &flows.solutions {
+            let eb = checks::energy_balance(&model, s).unwrap();
+            assert!(eb.relative_residual.abs() <= tol, "{eb:?}");
+            let scale = eb.base_supply.abs().max(eb.dissipation);
+            assert!((eb.base_supply - eb.base_flux).abs() <= tol * scale, "{eb:?}");
+            assert!(
+                (eb.dissipation - eb.dissipation_quadrature).abs() <= tol * eb.dissipation,
+                "{eb:?}"
+            );
+            assert!(
+                (eb.gravity_work - eb.gravity_work_by_parts).abs() <= tol * scale.max(eb.gravity_work),
+                "{eb:?}"
+            );
+            // (4.19), (4.20) re-checked with the rates: round-off (64 ulp).
+            assert!(eb.tangential_residual.abs() <= 64.0 * f64::EPSILON, "{eb:?}");
+            assert!(eb.normal_residual.abs() <= 64.0 * f64::EPSILON, "{eb:?}");
+            let mc = checks::mass_holdup(&model, s).unwrap();
+            assert!((mc.integrated - mc.target).abs() <= 1e-12 * mc.target, "{mc:?}");
+            assert!((mc.quadrature - mc.target).abs() <= tol * mc.target, "{mc:?}");
+            count += 1;
+        }
+    }
+    assert!(count >= scenes.len());
+}
+
+/// Fig. 4.2: larger m_t → colder everywhere, far more at the top than at the base
+/// (α = 2, V_n² = 3, θ = π/6, e = e_w = 0.9, φ = 0).
+#[test]
+fn fig_4_2_heavier_beds_are_colder_especially_at_the_top() {
+    let mut rows = Vec::new();
+    for mt in [2.5, 5.0, 10.0, 20.0] {
+        let (_, f) = solve(&Scene::simple(0.9, 0.9, FRAC_PI_6, normal(2.0, 3.0), 0.0, mt));
+        let f = f.unwrap_or_else(|e| panic!("m_t = {mt}: {e}"));
+        assert_eq!(f.solutions.len(), 1, "m_t = {mt}");
+        let s = f.solutions[0].scalars;
+        rows.push((mt, s.w_top, s.w_base));
+    }
+    for p in rows.windows(2) {
+        let ((_, t0, b0), (_, t1, b1)) = (p[0], p[1]);
+        assert!(t1 < t0 && b1 < b0, "{rows:?}");
+        assert!(t1 / t0 < b1 / b0, "{rows:?}");
+    }
+}
+
+/// Fig. 4.3: as V_n² rises (V_t² = 0, α = 2, m_t = 5, θ = π/6), the bed gets deeper, more
+/// dilute and hotter; b12 = 0, so there is no slip.
+#[test]
+fn fig_4_3_normal_vibration_thermalizes_better() {
+    let mut prev: Option<incline::Scalars> = None;
+    for vn2 in [0.0, 1.0, 2.0, 3.0] {
+        let (_, f) = solve(&Scene::simple(0.9, 0.9, FRAC_PI_6, normal(2.0, vn2), 0.0, 5.0));
+        let f = f.unwrap_or_else(|e| panic!("V_n^2 = {vn2}: {e}"));
+        let s = f.solutions[0].scalars;
+        assert_eq!(s.slip, 0.0);
+        if let Some(p) = prev {
+            assert!(
+                s.beta > p.beta && s.nu_mean < p.nu_mean && s.w_top > p.w_top,
+                "{p:?}\n{s:?}"
+            );
+        }
+        prev = Some(s);
+    }
+}
+
+/// Fig. 4.5 / §4.4: a horizontal bed moves uniformly at the slip driven by b12 = V_tV_n cos ζ,
+/// proportional to cos ζ (the temperature does not depend on b12 at the order kept).
+#[test]
+fn horizontal_bed_moves_uniformly_with_the_b12_slip() {
+    let mut u = Vec::new();
+    for zeta in [0.0, 60.0, 90.0] {
+        let vib = StatisticalVibration {
+            alpha: 2.0,
+            vt2: 1.5,
+            vn2: 1.5,
+            vtau2: 0.0,
+            zeta_deg: Some(zeta),
+            ..Default::default()
+        };
+        let (_, f) = solve(&Scene::simple(0.9, 0.9, FRAC_PI_6, vib, 0.0, 5.0));
+        let f = f.unwrap();
+        let sol = &f.solutions[0];
+        let s = sol.scalars;
+        let p = sol.profiles(21, None).unwrap();
+        assert!(p.u.iter().all(|&x| x == s.u_bottom));
+        assert_eq!(s.u_top, s.u_bottom);
+        assert_eq!(s.u_bottom, -s.slip);
+        assert!((s.m_dot - s.u_bottom * s.m_t).abs() <= 1e-12 * s.m_dot.abs().max(1e-300));
+        u.push(s.u_bottom);
+    }
+    assert!(u[0].abs() > 1e-3);
+    // cos 60° = 1/2 (to the root tolerance of w_top), cos 90° ≈ 6e-17.
+    assert!((u[1] / u[0] - 0.5).abs() < 1e-9, "{u:?}");
+    assert!(u[2].abs() < 1e-12 * u[0].abs(), "{u:?}");
+}
+
+/// Figs. 4.8-4.9: at α = 0, φ = 13.5°, θ = π/6, e = e_w = 0.9 there are three steady flows at
+/// m_t = 6.6; the hottest at the top (#3) is the fastest and most dilute.
+#[test]
+fn fig_4_9_three_flows_at_mt_6_6() {
+    let (_, f) = solve(&Scene::simple(
+        0.9,
+        0.9,
+        FRAC_PI_6,
+        StatisticalVibration::default(),
+        13.5,
+        6.6,
+    ));
+    let f = f.unwrap();
+    assert_eq!(
+        f.solutions.len(),
+        3,
+        "{:?}",
+        f.solutions.iter().map(|s| s.scalars.w_top).collect::<Vec<_>>()
+    );
+    let s: Vec<_> = f.solutions.iter().map(|s| s.scalars).collect();
+    for (i, sol) in f.solutions.iter().enumerate() {
+        assert_eq!(sol.label, i + 1);
+    }
+    for p in s.windows(2) {
+        assert!(p[1].w_top > p[0].w_top && p[1].m_dot > p[0].m_dot && p[1].nu_mean < p[0].nu_mean);
+        assert!(p[1].beta > p[0].beta && p[1].w_mean > p[0].w_mean);
+    }
+    // Downhill flow with downhill slip (u_bottom > 0) and u rising to the surface.
+    assert!(s.iter().all(|x| x.u_bottom > 0.0 && x.u_top > x.u_bottom));
+}
+
+/// The modified procedure of Fig. 4.8: prescribing w_top of a hold-up solution recovers its
+/// hold-up (first base below the surface).
+#[test]
+fn prescribed_w_top_recovers_the_holdup() {
+    let scene = Scene::simple(0.9, 0.9, FRAC_PI_6, StatisticalVibration::default(), 13.5, 6.6);
+    let (model, f) = solve(&scene);
+    let f = f.unwrap();
+    let tol = 1e3 * rtol(&model);
+    for sol in &f.solutions {
+        let mut s2 = scene.clone();
+        s2.flow.m_t = None;
+        s2.flow.w_top = Some(sol.scalars.w_top);
+        let (_, g) = solve(&s2);
+        let g = g.unwrap();
+        let best = g
+            .solutions
+            .iter()
+            .map(|x| (x.scalars.m_t - 6.6).abs())
+            .fold(f64::INFINITY, f64::min);
+        assert!(best <= tol * 6.6 + 1e-6, "{best}");
+    }
+}
+
+#[test]
+fn profiles_span_base_to_surface() {
+    let (_, f) = solve(&Scene::simple(
+        0.9,
+        0.9,
+        FRAC_PI_6,
+        StatisticalVibration::default(),
+        13.5,
+        6.6,
+    ));
+    let f = f.unwrap();
+    let sol = &f.solutions[0];
+    let p = sol.profiles(51, None).unwrap();
+    let s = sol.scalars;
+    assert_eq!(p.y.len(), 51);
+    assert_eq!(p.y[0], 0.0);
+    assert_eq!(p.y[50], s.depth);
+    let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
+    assert!(rel(p.nu[0], s.nu_base) < 1e-12 && rel(p.w[0], s.w_base) < 1e-12);
+    assert!(rel(p.u[0], s.u_bottom) < 1e-12 && rel(p.u[50], s.u_top) < 1e-12);
+    assert!(rel(p.w[50], s.w_top) < 1e-12 && rel(p.nu[50], 1e-6) < 1e-9);
+    let q = sol.profiles(11, Some(s.beta)).unwrap();
+    assert_eq!(q.y[10], s.beta);
+}
+
+/// Above the steady range (α = 0, θ = π/6, e = e_w = 0.9: the text's upper limit 15.87°) the
+/// error says "no steady state in range" and names the range searched.
+#[test]
+fn above_the_steady_range_is_a_typed_error() {
+    let (_, f) = solve(&Scene::simple(
+        0.9,
+        0.9,
+        FRAC_PI_6,
+        StatisticalVibration::default(),
+        16.0,
+        6.6,
+    ));
+    let e = f.unwrap_err();
+    assert!(
+        matches!(e, InclineError::NoSteadyState { w_min, w_max, .. } if w_min == 1e-6 && w_max == 20.0),
+        "{e}"
+    );
+    assert!(e.to_string().contains("no steady state in range"));
+}
+
+/// Extremes: each converges (finite scalars, energy balance) or fails with a typed error;
+/// never NaN, a panic or a hang.
+#[test]
+fn extremes_converge_or_fail_typed() {
+    let iso = StatisticalVibration::default();
+    let cases: Vec<(&str, Scene)> = vec![
+        (
+            "theta 1e-3",
+            Scene::simple(0.9, 0.9, 1e-3, normal(2.0, 3.0), 0.0, 5.0),
+        ),
+        (
+            "theta pi/2",
+            Scene::simple(0.9, 0.9, FRAC_PI_2, normal(2.0, 3.0), 0.0, 5.0),
+        ),
+        (
+            "e = e_w = 1, vibrating",
+            Scene::simple(1.0, 1.0, FRAC_PI_6, normal(2.0, 3.0), 0.0, 5.0),
+        ),
+        (
+            "e = e_w = 0.999",
+            Scene::simple(0.999, 0.999, FRAC_PI_6, normal(2.0, 3.0), 0.0, 5.0),
+        ),
+        (
+            "e = e_w = 1, alpha 0, flat",
+            Scene::simple(1.0, 1.0, FRAC_PI_6, iso, 0.0, 5.0),
+        ),
+        (
+            "alpha 0 horizontal",
+            Scene::simple(0.9, 0.9, FRAC_PI_6, iso, 0.0, 5.0),
+        ),
+        (
+            "alpha 10",
+            Scene::simple(0.9, 0.9, FRAC_PI_6, normal(10.0, 3.0), 0.0, 5.0),
+        ),
+        (
+            "V_n^2 = 0",
+            Scene::simple(0.9, 0.9, FRAC_PI_6, normal(2.0, 0.0), 0.0, 5.0),
+        ),
+        (
+            "m_t = 0.05",
+            Scene::simple(0.9, 0.9, FRAC_PI_6, normal(2.0, 3.0), 0.0, 0.05),
+        ),
+        (
+            "m_t = 25",
+            Scene::simple(0.9, 0.9, FRAC_PI_6, normal(2.0, 3.0), 0.0, 25.0),
+        ),
+        (
+            "phi 15.8, alpha 0",
+            Scene::simple(0.9, 0.9, FRAC_PI_6, iso, 15.8, 6.6),
+        ),
+        (
+            "phi 30, alpha 0",
+            Scene::simple(0.9, 0.9, FRAC_PI_6, iso, 30.0, 6.6),
+        ),
+        (
+            "phi 13.5, alpha 4",
+            Scene::simple(0.9, 0.9, FRAC_PI_6, normal(4.0, 3.0), 13.5, 6.6),
+        ),
+    ];
+    for (name, scene) in cases {
+        let t = std::time::Instant::now();
+        let (model, f) = solve(&scene);
+        match f {
+            Ok(f) => {
+                for s in &f.solutions {
+                    let sc = s.scalars;
+                    for v in [
+                        sc.beta, sc.m_dot, sc.slip, sc.u_top, sc.w_top, sc.w_base, sc.w_mean, sc.nu_mean,
+                    ] {
+                        assert!(v.is_finite(), "{name}: {sc:?}");
+                    }
+                    let eb = checks::energy_balance(&model, s).unwrap();
+                    assert!(eb.relative_residual.abs() <= 1e3 * rtol(&model), "{name}: {eb:?}");
+                }
+                println!(
+                    "{name}: {} solution(s), w_top {:?}",
+                    f.solutions.len(),
+                    f.solutions.iter().map(|s| s.scalars.w_top).collect::<Vec<_>>()
+                );
+            }
+            Err(e) => println!("{name}: {e}"),
+        }
+        assert!(t.elapsed().as_secs_f64() < 20.0, "{name} took {:?}", t.elapsed());
+    }
+}
+
+/// The dissertation's RK4 as an override gives the same root as Dormand–Prince.
+#[test]
+fn rk4_override_agrees() {
+    let mut scene = Scene::simple(0.9, 0.9, FRAC_PI_6, normal(2.0, 3.0), 0.0, 5.0);
+    // The root lies near w_top = 0.24; a narrow scan keeps the fixed-step runs short.
+    scene.solver.w_top_min = 0.1;
+    scene.solver.w_top_max = 1.0;
+    scene.solver.scan_points = 6;
+    let (_, a) = solve(&scene);
+    scene.solver.method = Some(MethodName::Rk4);
+    scene.solver.preset = PresetName::Default;
+    let (_, b) = solve(&scene);
+    let (a, b) = (a.unwrap().solutions[0].scalars, b.unwrap().solutions[0].scalars);
+    // RK4 with step 0.01: global error O(h⁴) ~ 1e-8 relative; allow 1e-6.
+    assert!((a.w_top - b.w_top).abs() < 1e-6 * a.w_top, "{a:?}\n{b:?}");
+}

@@ -1,0 +1,98 @@
+//! The one error type of the solver layer.
+
+use std::convert::Infallible;
+
+/// Why a solve failed. `E` is the caller's own error type (from an ODE right-hand side, a
+/// residual or an event), carried unchanged in [`SolveError::System`].
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SolveError<E> {
+    /// The caller's right-hand side or residual returned an error.
+    #[error("the system being solved failed: {0}")]
+    System(#[source] E),
+    /// A setting or input is outside its allowed range.
+    #[error("invalid setting `{name}` = {value}: allowed {range}")]
+    InvalidConfig {
+        /// Name of the setting or input.
+        name: &'static str,
+        /// The value given.
+        value: f64,
+        /// The allowed range, in words.
+        range: &'static str,
+    },
+    /// f(a) and f(b) have the same sign (or one is not finite), so [a, b] brackets no root.
+    #[error("no sign change on [{a}, {b}]: f(a) = {fa}, f(b) = {fb}")]
+    NoBracket {
+        /// Left end.
+        a: f64,
+        /// Right end.
+        b: f64,
+        /// f(a).
+        fa: f64,
+        /// f(b).
+        fb: f64,
+    },
+    /// An iteration hit its bound before meeting its tolerance.
+    #[error("not converged after {iterations} iterations; last residual {residual}")]
+    NotConverged {
+        /// Iterations done.
+        iterations: usize,
+        /// The last residual (signed value of the function at the best point).
+        residual: f64,
+    },
+    /// The adaptive step size fell below what f64 can resolve at `x`.
+    #[error("step size {step} too small at x = {x}")]
+    StepSizeTooSmall {
+        /// Where the integrator stopped.
+        x: f64,
+        /// The step it would have needed.
+        step: f64,
+    },
+    /// The step budget ran out before the end of the range.
+    #[error("step limit {steps} reached at x = {x}")]
+    MaxSteps {
+        /// The step budget (attempted steps, accepted and rejected).
+        steps: usize,
+        /// Where the integrator stopped.
+        x: f64,
+    },
+    /// A state, derivative, residual or event value was NaN or infinite.
+    #[error("non-finite value at x = {x}")]
+    NonFinite {
+        /// Where it appeared.
+        x: f64,
+    },
+}
+
+impl SolveError<Infallible> {
+    /// The same error in a `SolveError<E>` of any caller error type (a configuration error
+    /// carries no caller error).
+    pub fn widen<E>(self) -> SolveError<E> {
+        match self {
+            SolveError::System(never) => match never {},
+            SolveError::InvalidConfig { name, value, range } => {
+                SolveError::InvalidConfig { name, value, range }
+            }
+            SolveError::NoBracket { a, b, fa, fb } => SolveError::NoBracket { a, b, fa, fb },
+            SolveError::NotConverged { iterations, residual } => {
+                SolveError::NotConverged { iterations, residual }
+            }
+            SolveError::StepSizeTooSmall { x, step } => SolveError::StepSizeTooSmall { x, step },
+            SolveError::MaxSteps { steps, x } => SolveError::MaxSteps { steps, x },
+            SolveError::NonFinite { x } => SolveError::NonFinite { x },
+        }
+    }
+}
+
+/// `InvalidConfig` unless `ok`.
+pub(crate) fn check(
+    ok: bool,
+    name: &'static str,
+    value: f64,
+    range: &'static str,
+) -> Result<(), SolveError<Infallible>> {
+    if ok {
+        Ok(())
+    } else {
+        Err(SolveError::InvalidConfig { name, value, range })
+    }
+}

@@ -1,0 +1,65 @@
+//! Numerical solvers for granbc: ODE integration with event location, bracketed root finding,
+//! and pseudo-arclength continuation of a scalar residual.
+//!
+//! This crate knows ODEs, residuals and tolerances, never the physics: the applications
+//! (e.g. the shooting method of §4.3) build their right-hand sides and residuals on top.
+//!
+//! - [`ode`]: adaptive Dormand–Prince 5(4) with Hairer's dense output, or the classical
+//!   fixed-step RK4 that §4.3 uses; an optional event stops the integration where a function
+//!   of the state crosses zero, located on the continuous solution (not the nearest step).
+//! - [`root`]: Brent's bracketed root finder with bounded iterations, and a bracket scan that
+//!   finds every sign change in a range.
+//! - [`continuation`]: follows r(x, p) = 0 through folds and locates the folds.
+//!
+//! Every function takes a plain settings struct ([`ode::OdeConfig`], [`root::RootConfig`],
+//! [`continuation::ContinuationConfig`]) with `preset(`[`Preset`]`)` and `Default`, and returns
+//! a result that records the settings used and its cost, or a typed [`SolveError`].
+//!
+//! ```
+//! use solve::{Preset, ode::{integrate, OdeConfig, OdeSystem}, root::{find_root, RootConfig}};
+//! use std::convert::Infallible;
+//!
+//! // y'' = -y as a first-order system; y = cos x first crosses zero at π/2.
+//! struct Oscillator;
+//! impl OdeSystem<2> for Oscillator {
+//!     type Error = Infallible;
+//!     fn rhs(&self, _x: f64, y: &[f64; 2]) -> Result<[f64; 2], Infallible> {
+//!         Ok([y[1], -y[0]])
+//!     }
+//! }
+//! let cfg = OdeConfig::preset(Preset::Default);
+//! let event = |_x: f64, y: &[f64; 2]| y[0];
+//! let traj = integrate(&Oscillator, 0.0, [1.0, 0.0], 10.0, &cfg, Some(&event)).unwrap();
+//! let (x_event, _) = traj.event.unwrap();
+//! assert!((x_event - std::f64::consts::FRAC_PI_2).abs() < 1e-8);
+//!
+//! // The same point by bracketed root finding on cos.
+//! let root = find_root(|x| Ok::<_, Infallible>(x.cos()), 1.0, 2.0, &RootConfig::default()).unwrap();
+//! assert!((root.x - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+//! ```
+//!
+//! # References
+//! 1. E. Hairer, S. P. Nørsett, G. Wanner, *Solving Ordinary Differential Equations I*, 2nd ed.,
+//!    Springer 1993, §II.4–II.6 (DOPRI5 coefficients, step-size control, dense output).
+//! 2. R. P. Brent, *Algorithms for Minimization without Derivatives*, Prentice-Hall 1973, ch. 4.
+//! 3. H. B. Keller, *Lectures on Numerical Methods in Bifurcation Problems*, Tata Institute 1987
+//!    (pseudo-arclength continuation).
+
+pub mod continuation;
+pub mod error;
+pub mod ode;
+pub mod root;
+
+pub use error::SolveError;
+
+/// Accuracy preset shared by every settings struct of this crate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Preset {
+    /// Loose tolerances for sweeps and previews.
+    Fast,
+    /// The everyday setting.
+    #[default]
+    Default,
+    /// Tight tolerances for reference solutions.
+    Accurate,
+}

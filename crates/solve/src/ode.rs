@@ -1,0 +1,702 @@
+//! ODE integration: adaptive Dormand–Prince 5(4) with dense output, or fixed-step RK4 (§4.3),
+//! with an optional event located on the continuous solution.
+
+use crate::Preset;
+use crate::error::{SolveError, check};
+use crate::root::{RootConfig, brent};
+use std::convert::Infallible;
+
+/// A first-order system dy/dx = f(x, y) of `N` equations.
+pub trait OdeSystem<const N: usize> {
+    /// The caller's error type.
+    type Error: std::error::Error + Send + Sync + 'static;
+    /// dy/dx at (x, y); an Err stops the integration and is returned as
+    /// [`SolveError::System`].
+    fn rhs(&self, x: f64, y: &[f64; N]) -> Result<[f64; N], Self::Error>;
+}
+
+/// An event function g(x, y): the integration stops where it crosses zero.
+pub type Event<'a, const N: usize> = &'a dyn Fn(f64, &[f64; N]) -> f64;
+
+/// The integration method and its settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Method {
+    /// Adaptive Dormand–Prince 5(4) \[1\] with dense output. A step is accepted when the RMS
+    /// over components of `err_i / (atol + rtol·max(|y_i|, |y_i'|))` is ≤ 1, where `err_i` is
+    /// the embedded 4th-order local-error estimate (the 5th-order solution is propagated).
+    DormandPrince {
+        /// Relative tolerance, in [0, 1].
+        rtol: f64,
+        /// Absolute tolerance, finite and ≥ 0; `rtol + atol > 0`.
+        atol: f64,
+        /// First step size (magnitude; finite, > 0), or `None` for Hairer's estimate.
+        initial_step: Option<f64>,
+        /// Bound on attempted steps (accepted + rejected), ≥ 1.
+        max_steps: usize,
+    },
+    /// Classical fixed-step fourth-order Runge–Kutta, the method of §4.3. The last step is
+    /// shortened to end exactly at `x_end`.
+    Rk4 {
+        /// Step size (magnitude; finite, > 0).
+        step: f64,
+        /// Bound on steps, ≥ 1.
+        max_steps: usize,
+    },
+}
+
+/// Settings of [`integrate`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OdeConfig {
+    /// Method and tolerances.
+    pub method: Method,
+}
+
+impl OdeConfig {
+    /// Dormand–Prince with (rtol, atol) = (1e-6, 1e-9) / (1e-9, 1e-12) / (1e-12, 1e-14) and
+    /// at most 100 000 steps.
+    pub fn preset(p: Preset) -> Self {
+        let (rtol, atol) = match p {
+            Preset::Fast => (1e-6, 1e-9),
+            Preset::Default => (1e-9, 1e-12),
+            Preset::Accurate => (1e-12, 1e-14),
+        };
+        Self {
+            method: Method::DormandPrince {
+                rtol,
+                atol,
+                initial_step: None,
+                max_steps: 100_000,
+            },
+        }
+    }
+
+    /// `InvalidConfig` naming the first setting out of range.
+    pub fn validate(&self) -> Result<(), SolveError<Infallible>> {
+        match self.method {
+            Method::DormandPrince {
+                rtol,
+                atol,
+                initial_step,
+                max_steps,
+            } => {
+                check(
+                    (0.0..=1.0).contains(&rtol),
+                    "rtol",
+                    rtol,
+                    "[0, 1], with rtol + atol > 0",
+                )?;
+                check(
+                    atol.is_finite() && atol >= 0.0,
+                    "atol",
+                    atol,
+                    "finite, >= 0, with rtol + atol > 0",
+                )?;
+                check(
+                    rtol + atol > 0.0,
+                    "atol",
+                    atol,
+                    "finite, >= 0, with rtol + atol > 0",
+                )?;
+                if let Some(h) = initial_step {
+                    check(h.is_finite() && h > 0.0, "initial_step", h, "finite, > 0")?;
+                }
+                check(max_steps >= 1, "max_steps", max_steps as f64, ">= 1")
+            }
+            Method::Rk4 { step, max_steps } => {
+                check(step.is_finite() && step > 0.0, "step", step, "finite, > 0")?;
+                check(max_steps >= 1, "max_steps", max_steps as f64, ">= 1")
+            }
+        }
+    }
+}
+
+impl Default for OdeConfig {
+    fn default() -> Self {
+        Self::preset(Preset::Default)
+    }
+}
+
+/// Cost and accuracy record of an integration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OdeInfo {
+    /// Accepted steps.
+    pub steps: usize,
+    /// Rejected steps (Dormand–Prince only; a step with a non-finite stage value is rejected
+    /// and retried shorter).
+    pub rejected: usize,
+    /// Right-hand-side evaluations, including those of event refinement.
+    pub rhs_evaluations: usize,
+    /// Dormand–Prince: the sum over accepted steps of the largest component of the embedded
+    /// local-error estimate — the global error if errors neither grow nor cancel (a rough
+    /// indicator, not a bound). `None` for RK4, which has no built-in estimate.
+    pub error_estimate: Option<f64>,
+    /// The method and settings used.
+    pub method: Method,
+}
+
+/// Continuous extension of one accepted step.
+#[derive(Debug, Clone)]
+enum Segment<const N: usize> {
+    /// Hairer's DOPRI5 dense-output coefficients and the full step size.
+    Dopri { h: f64, r: [[f64; N]; 5] },
+    /// Cubic Hermite data: the step (to the event point, if cut short) and the derivatives
+    /// at both ends.
+    Hermite { h: f64, f0: [f64; N], f1: [f64; N] },
+}
+
+/// The result of [`integrate`].
+#[derive(Debug, Clone)]
+pub struct Trajectory<const N: usize> {
+    /// Accepted points, from x0 to x_end or the event point.
+    pub xs: Vec<f64>,
+    /// The state at each of `xs`.
+    pub ys: Vec<[f64; N]>,
+    /// Where the event fired (also the last point), if it did.
+    pub event: Option<(f64, [f64; N])>,
+    /// Cost, error estimate and settings.
+    pub info: OdeInfo,
+    segments: Vec<Segment<N>>,
+}
+
+impl<const N: usize> Trajectory<N> {
+    /// State at any x in the integrated range (DOPRI5 dense output, 4th order; cubic Hermite
+    /// for RK4, 3rd order locally, matching RK4's 4th-order global error). `None` outside the
+    /// range or for non-finite x.
+    pub fn at(&self, x: f64) -> Option<[f64; N]> {
+        let (&first, &last) = (self.xs.first()?, self.xs.last()?);
+        let (lo, hi) = (first.min(last), first.max(last));
+        if !(lo..=hi).contains(&x) {
+            return None;
+        }
+        if self.segments.is_empty() {
+            return self.ys.first().copied();
+        }
+        let forward = last >= first;
+        // Index of the segment whose start is the last point not beyond x.
+        let i = self
+            .xs
+            .partition_point(|&xi| if forward { xi <= x } else { xi >= x })
+            .saturating_sub(1)
+            .min(self.segments.len() - 1);
+        let x0 = self.xs[i];
+        let y0 = &self.ys[i];
+        if x == x0 {
+            return Some(*y0);
+        }
+        Some(match &self.segments[i] {
+            Segment::Dopri { h, r } => dopri_dense(r, (x - x0) / h),
+            // An event step cut to a subnormal length leaves nothing to interpolate.
+            Segment::Hermite { h, .. } if *h == 0.0 => *y0,
+            Segment::Hermite { h, f0, f1 } => hermite(y0, &self.ys[i + 1], f0, f1, *h, (x - x0) / h),
+        })
+    }
+}
+
+fn hermite<const N: usize>(
+    y0: &[f64; N],
+    y1: &[f64; N],
+    f0: &[f64; N],
+    f1: &[f64; N],
+    h: f64,
+    t: f64,
+) -> [f64; N] {
+    let h00 = (1.0 + 2.0 * t) * (1.0 - t) * (1.0 - t);
+    let h10 = t * (1.0 - t) * (1.0 - t);
+    let h01 = t * t * (3.0 - 2.0 * t);
+    let h11 = t * t * (t - 1.0);
+    std::array::from_fn(|j| h00 * y0[j] + h10 * h * f0[j] + h01 * y1[j] + h11 * h * f1[j])
+}
+
+fn dopri_dense<const N: usize>(r: &[[f64; N]; 5], t: f64) -> [f64; N] {
+    let s = 1.0 - t;
+    std::array::from_fn(|j| r[0][j] + t * (r[1][j] + s * (r[2][j] + t * (r[3][j] + s * r[4][j]))))
+}
+
+// Dormand–Prince 5(4) tableau [1, Table II.5.2], dense output [1, §II.6].
+const C2: f64 = 1.0 / 5.0;
+const C3: f64 = 3.0 / 10.0;
+const C4: f64 = 4.0 / 5.0;
+const C5: f64 = 8.0 / 9.0;
+const A21: f64 = 1.0 / 5.0;
+const A31: f64 = 3.0 / 40.0;
+const A32: f64 = 9.0 / 40.0;
+const A41: f64 = 44.0 / 45.0;
+const A42: f64 = -56.0 / 15.0;
+const A43: f64 = 32.0 / 9.0;
+const A51: f64 = 19372.0 / 6561.0;
+const A52: f64 = -25360.0 / 2187.0;
+const A53: f64 = 64448.0 / 6561.0;
+const A54: f64 = -212.0 / 729.0;
+const A61: f64 = 9017.0 / 3168.0;
+const A62: f64 = -355.0 / 33.0;
+const A63: f64 = 46732.0 / 5247.0;
+const A64: f64 = 49.0 / 176.0;
+const A65: f64 = -5103.0 / 18656.0;
+const A71: f64 = 35.0 / 384.0;
+const A73: f64 = 500.0 / 1113.0;
+const A74: f64 = 125.0 / 192.0;
+const A75: f64 = -2187.0 / 6784.0;
+const A76: f64 = 11.0 / 84.0;
+const E1: f64 = 71.0 / 57600.0;
+const E3: f64 = -71.0 / 16695.0;
+const E4: f64 = 71.0 / 1920.0;
+const E5: f64 = -17253.0 / 339200.0;
+const E6: f64 = 22.0 / 525.0;
+const E7: f64 = -1.0 / 40.0;
+const D1: f64 = -12715105075.0 / 11282082432.0;
+const D3: f64 = 87487479700.0 / 32700410799.0;
+const D4: f64 = -10690763975.0 / 1880347072.0;
+const D5: f64 = 701980252875.0 / 199316789632.0;
+const D6: f64 = -1453857185.0 / 822651844.0;
+const D7: f64 = 69997945.0 / 29380423.0;
+
+/// Step-size controller: safety factor and bounds on the change per step \[1, §II.4\].
+const SAFETY: f64 = 0.9;
+const FAC_MIN: f64 = 0.2;
+const FAC_MAX: f64 = 5.0;
+
+fn finite<const N: usize>(y: &[f64; N]) -> bool {
+    y.iter().all(|v| v.is_finite())
+}
+
+fn axpy<const N: usize>(y: &[f64; N], h: f64, terms: &[(f64, &[f64; N])]) -> [f64; N] {
+    std::array::from_fn(|j| y[j] + h * terms.iter().map(|(c, k)| c * k[j]).sum::<f64>())
+}
+
+/// Integrate from x0 toward x_end (x_end may be < x0).
+///
+/// If `event` is given, integration stops at the first point after x0 where `event(x, y)`
+/// changes sign between accepted steps or is exactly zero at one; the crossing is refined by
+/// Brent's method on the continuous solution (DOPRI5 dense output; for RK4 one RK4 step of
+/// the needed length from the step start), to ~1e-14 of the step, so its accuracy is the
+/// integrator's, not the step's. A zero of `event` at x0 itself does not fire, and two
+/// crossings inside one step cancel and are missed.
+///
+/// # Errors
+/// `InvalidConfig` for bad settings or non-finite x0, x_end; `NonFinite` for a non-finite
+/// y0, derivative at an accepted point, RK4 stage or event value; `System` for an Err from the
+/// right-hand side; `MaxSteps` when the step budget runs out; `StepSizeTooSmall` when the
+/// adaptive step falls below 10 ulp of x.
+pub fn integrate<const N: usize, S: OdeSystem<N>>(
+    system: &S,
+    x0: f64,
+    y0: [f64; N],
+    x_end: f64,
+    config: &OdeConfig,
+    event: Option<Event<'_, N>>,
+) -> Result<Trajectory<N>, SolveError<S::Error>> {
+    config.validate().map_err(SolveError::widen)?;
+    check(x0.is_finite(), "x0", x0, "finite").map_err(SolveError::widen)?;
+    check(x_end.is_finite(), "x_end", x_end, "finite").map_err(SolveError::widen)?;
+    if !finite(&y0) {
+        return Err(SolveError::NonFinite { x: x0 });
+    }
+    let mut ctx = Ctx {
+        system,
+        evals: 0,
+        event,
+    };
+    match config.method {
+        Method::DormandPrince {
+            rtol,
+            atol,
+            initial_step,
+            max_steps,
+        } => ctx.dopri(x0, y0, x_end, rtol, atol, initial_step, max_steps, config.method),
+        Method::Rk4 { step, max_steps } => ctx.rk4(x0, y0, x_end, step, max_steps, config.method),
+    }
+}
+
+struct Ctx<'a, const N: usize, S: OdeSystem<N>> {
+    system: &'a S,
+    evals: usize,
+    event: Option<Event<'a, N>>,
+}
+
+/// Precision of event refinement, as a fraction of the step.
+const EVENT_TOL: RootConfig = RootConfig {
+    x_tol: 1e-14,
+    f_tol: 0.0,
+    max_iterations: 100,
+};
+
+impl<const N: usize, S: OdeSystem<N>> Ctx<'_, N, S> {
+    /// The right-hand side; `Ok(None)` when it is not finite.
+    fn f(&mut self, x: f64, y: &[f64; N]) -> Result<Option<[f64; N]>, SolveError<S::Error>> {
+        self.evals += 1;
+        let k = self.system.rhs(x, y).map_err(SolveError::System)?;
+        Ok(finite(&k).then_some(k))
+    }
+
+    /// The right-hand side, non-finite being an error.
+    fn f_req(&mut self, x: f64, y: &[f64; N]) -> Result<[f64; N], SolveError<S::Error>> {
+        self.f(x, y)?.ok_or(SolveError::NonFinite { x })
+    }
+
+    fn g(&self, x: f64, y: &[f64; N]) -> Result<Option<f64>, SolveError<S::Error>> {
+        match self.event {
+            None => Ok(None),
+            Some(ev) => {
+                let v = ev(x, y);
+                if v.is_finite() {
+                    Ok(Some(v))
+                } else {
+                    Err(SolveError::NonFinite { x })
+                }
+            }
+        }
+    }
+
+    fn info(&self, steps: usize, rejected: usize, err: Option<f64>, method: Method) -> OdeInfo {
+        OdeInfo {
+            steps,
+            rejected,
+            rhs_evaluations: self.evals,
+            error_estimate: err,
+            method,
+        }
+    }
+
+    /// Hairer's starting step \[1, §II.4\], as a magnitude.
+    #[allow(clippy::too_many_arguments, reason = "private helper of `dopri`")]
+    fn initial_step(
+        &mut self,
+        x0: f64,
+        y0: &[f64; N],
+        f0: &[f64; N],
+        span: f64,
+        dir: f64,
+        rtol: f64,
+        atol: f64,
+    ) -> Result<f64, SolveError<S::Error>> {
+        let rms = |v: &dyn Fn(usize) -> f64| -> f64 {
+            if N == 0 {
+                0.0
+            } else {
+                ((0..N).map(|j| v(j) * v(j)).sum::<f64>() / N as f64).sqrt()
+            }
+        };
+        let sk = |j: usize| atol + rtol * y0[j].abs();
+        let d0 = rms(&|j| y0[j] / sk(j));
+        let d1 = rms(&|j| f0[j] / sk(j));
+        let h0 = if d0 < 1e-10 || d1 < 1e-10 {
+            1e-6
+        } else {
+            0.01 * d0 / d1
+        }
+        .min(span);
+        let y1 = axpy(y0, dir * h0, &[(1.0, f0)]);
+        let Some(f1) = self.f(x0 + dir * h0, &y1)? else {
+            return Ok(h0);
+        };
+        let d2 = rms(&|j| (f1[j] - f0[j]) / sk(j)) / h0;
+        let m = d1.max(d2);
+        let h1 = if m <= 1e-15 {
+            (h0 * 1e-3).max(1e-6)
+        } else {
+            (0.01 / m).powf(0.2)
+        };
+        Ok((100.0 * h0).min(h1).min(span))
+    }
+
+    #[allow(clippy::too_many_arguments, reason = "private worker of `integrate`")]
+    fn dopri(
+        &mut self,
+        x0: f64,
+        y0: [f64; N],
+        x_end: f64,
+        rtol: f64,
+        atol: f64,
+        initial_step: Option<f64>,
+        max_steps: usize,
+        method: Method,
+    ) -> Result<Trajectory<N>, SolveError<S::Error>> {
+        let mut tr = Trajectory {
+            xs: vec![x0],
+            ys: vec![y0],
+            event: None,
+            info: self.info(0, 0, Some(0.0), method),
+            segments: Vec::new(),
+        };
+        if x0 == x_end {
+            return Ok(tr);
+        }
+        let dir = (x_end - x0).signum();
+        let span = (x_end - x0).abs();
+        let mut k1 = self.f_req(x0, &y0)?;
+        let mut h = match initial_step {
+            Some(h) => h.min(span),
+            None => self.initial_step(x0, &y0, &k1, span, dir, rtol, atol)?,
+        } * dir;
+        let (mut x, mut y) = (x0, y0);
+        let mut g_prev = self.g(x0, &y0)?;
+        let (mut steps, mut rejected) = (0usize, 0usize);
+        let mut err_sum = 0.0;
+        let mut fac_max = FAC_MAX;
+        loop {
+            if steps + rejected >= max_steps {
+                return Err(SolveError::MaxSteps { steps: max_steps, x });
+            }
+            if h.abs() <= 10.0 * f64::EPSILON * x.abs() || h.abs() < f64::MIN_POSITIVE {
+                return Err(SolveError::StepSizeTooSmall { x, step: h.abs() });
+            }
+            let mut last = false;
+            if (x + 1.01 * h - x_end) * dir >= 0.0 {
+                h = x_end - x;
+                last = true;
+            }
+            let stages = self.dopri_stages(x, &y, &k1, h)?;
+            let Some((y5, k2, k3, k4, k5, k6, k7)) = stages else {
+                // A non-finite stage: retry shorter (the solution may be blowing up).
+                rejected += 1;
+                h *= FAC_MIN;
+                fac_max = 1.0;
+                continue;
+            };
+            let _ = k2; // b2 = 0 in DOPRI5: k2 enters neither the solution nor the estimate.
+            let est: [f64; N] = std::array::from_fn(|j| {
+                h * (E1 * k1[j] + E3 * k3[j] + E4 * k4[j] + E5 * k5[j] + E6 * k6[j] + E7 * k7[j])
+            });
+            let err = if N == 0 {
+                0.0
+            } else {
+                ((0..N)
+                    .map(|j| {
+                        let sc = atol + rtol * y[j].abs().max(y5[j].abs());
+                        (est[j] / sc).powi(2)
+                    })
+                    .sum::<f64>()
+                    / N as f64)
+                    .sqrt()
+            };
+            if !err.is_finite() {
+                rejected += 1;
+                h *= FAC_MIN;
+                fac_max = 1.0;
+                continue;
+            }
+            let fac = if err == 0.0 {
+                fac_max
+            } else {
+                (SAFETY * err.powf(-0.2)).clamp(FAC_MIN, fac_max)
+            };
+            if err > 1.0 {
+                rejected += 1;
+                h *= fac;
+                fac_max = 1.0;
+                continue;
+            }
+            steps += 1;
+            err_sum += est.iter().fold(0.0_f64, |m, e| m.max(e.abs()));
+            let dense: [f64; N] = std::array::from_fn(|j| {
+                h * (D1 * k1[j] + D3 * k3[j] + D4 * k4[j] + D5 * k5[j] + D6 * k6[j] + D7 * k7[j])
+            });
+            let ydiff: [f64; N] = std::array::from_fn(|j| y5[j] - y[j]);
+            let bspl: [f64; N] = std::array::from_fn(|j| h * k1[j] - ydiff[j]);
+            let r = [
+                y,
+                ydiff,
+                bspl,
+                std::array::from_fn(|j| ydiff[j] - h * k7[j] - bspl[j]),
+                dense,
+            ];
+            let x_new = if last { x_end } else { x + h };
+            let g_new = self.g(x_new, &y5)?;
+            tr.segments.push(Segment::Dopri { h, r });
+            if let (Some(gp), Some(gn)) = (g_prev, g_new)
+                && (gn == 0.0 || (gp != 0.0 && (gp > 0.0) != (gn > 0.0)))
+            {
+                let (xe, ye) = if gn == 0.0 {
+                    (x_new, y5)
+                } else {
+                    let ev = self.event;
+                    let gt = |t: f64| -> Result<f64, SolveError<S::Error>> {
+                        let yt = dopri_dense(&r, t);
+                        let v = ev.map_or(0.0, |e| e(x + t * h, &yt));
+                        if v.is_finite() {
+                            Ok(v)
+                        } else {
+                            Err(SolveError::NonFinite { x: x + t * h })
+                        }
+                    };
+                    let root = brent(gt, 0.0, gp, 1.0, gn, &EVENT_TOL)?;
+                    let t = root.x;
+                    (if t == 1.0 { x_new } else { x + t * h }, dopri_dense(&r, t))
+                };
+                tr.xs.push(xe);
+                tr.ys.push(ye);
+                tr.event = Some((xe, ye));
+                tr.info = self.info(steps, rejected, Some(err_sum), method);
+                return Ok(tr);
+            }
+            g_prev = g_new;
+            tr.xs.push(x_new);
+            tr.ys.push(y5);
+            if last {
+                tr.info = self.info(steps, rejected, Some(err_sum), method);
+                return Ok(tr);
+            }
+            x = x_new;
+            y = y5;
+            k1 = k7;
+            h *= fac;
+            fac_max = FAC_MAX;
+        }
+    }
+
+    /// The six new DOPRI5 stages; `None` if any is non-finite.
+    #[allow(clippy::type_complexity, reason = "private: the stage vectors of one step")]
+    fn dopri_stages(
+        &mut self,
+        x: f64,
+        y: &[f64; N],
+        k1: &[f64; N],
+        h: f64,
+    ) -> Result<
+        Option<(
+            [f64; N],
+            [f64; N],
+            [f64; N],
+            [f64; N],
+            [f64; N],
+            [f64; N],
+            [f64; N],
+        )>,
+        SolveError<S::Error>,
+    > {
+        macro_rules! stage {
+            ($x:expr, $y:expr) => {
+                match self.f($x, &$y)? {
+                    Some(k) => k,
+                    None => return Ok(None),
+                }
+            };
+        }
+        let k2 = stage!(x + C2 * h, axpy(y, h, &[(A21, k1)]));
+        let k3 = stage!(x + C3 * h, axpy(y, h, &[(A31, k1), (A32, &k2)]));
+        let k4 = stage!(x + C4 * h, axpy(y, h, &[(A41, k1), (A42, &k2), (A43, &k3)]));
+        let k5 = stage!(
+            x + C5 * h,
+            axpy(y, h, &[(A51, k1), (A52, &k2), (A53, &k3), (A54, &k4)])
+        );
+        let k6 = stage!(
+            x + h,
+            axpy(y, h, &[(A61, k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)])
+        );
+        let y5 = axpy(y, h, &[(A71, k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)]);
+        if !finite(&y5) {
+            return Ok(None);
+        }
+        let k7 = stage!(x + h, y5);
+        Ok(Some((y5, k2, k3, k4, k5, k6, k7)))
+    }
+
+    /// One classical RK4 step of size h from (x, y) with k1 = f(x, y) known.
+    fn rk4_step(
+        &mut self,
+        x: f64,
+        y: &[f64; N],
+        k1: &[f64; N],
+        h: f64,
+    ) -> Result<[f64; N], SolveError<S::Error>> {
+        let k2 = self.f_req(x + 0.5 * h, &axpy(y, 0.5 * h, &[(1.0, k1)]))?;
+        let k3 = self.f_req(x + 0.5 * h, &axpy(y, 0.5 * h, &[(1.0, &k2)]))?;
+        let k4 = self.f_req(x + h, &axpy(y, h, &[(1.0, &k3)]))?;
+        let y1 = axpy(y, h / 6.0, &[(1.0, k1), (2.0, &k2), (2.0, &k3), (1.0, &k4)]);
+        if finite(&y1) {
+            Ok(y1)
+        } else {
+            Err(SolveError::NonFinite { x: x + h })
+        }
+    }
+
+    fn rk4(
+        &mut self,
+        x0: f64,
+        y0: [f64; N],
+        x_end: f64,
+        step: f64,
+        max_steps: usize,
+        method: Method,
+    ) -> Result<Trajectory<N>, SolveError<S::Error>> {
+        let mut tr = Trajectory {
+            xs: vec![x0],
+            ys: vec![y0],
+            event: None,
+            info: self.info(0, 0, None, method),
+            segments: Vec::new(),
+        };
+        if x0 == x_end {
+            return Ok(tr);
+        }
+        let dir = (x_end - x0).signum();
+        let (mut x, mut y) = (x0, y0);
+        let mut k1 = self.f_req(x0, &y0)?;
+        let mut g_prev = self.g(x0, &y0)?;
+        let mut steps = 0usize;
+        loop {
+            if steps >= max_steps {
+                return Err(SolveError::MaxSteps { steps: max_steps, x });
+            }
+            // Grid points x0 + i·step (no accumulated rounding); the last one is x_end.
+            let mut x_new = x0 + dir * step * (steps + 1) as f64;
+            let last = (x_new - x_end) * dir > -1e-9 * step;
+            if last {
+                x_new = x_end;
+            }
+            let h = x_new - x;
+            if h.abs() <= 10.0 * f64::EPSILON * x.abs() {
+                return Err(SolveError::StepSizeTooSmall { x, step: h.abs() });
+            }
+            let y_new = self.rk4_step(x, &y, &k1, h)?;
+            let k_new = self.f_req(x_new, &y_new)?;
+            steps += 1;
+            let g_new = self.g(x_new, &y_new)?;
+            if let (Some(gp), Some(gn)) = (g_prev, g_new)
+                && (gn == 0.0 || (gp != 0.0 && (gp > 0.0) != (gn > 0.0)))
+            {
+                let (xe, ye, ke) = if gn == 0.0 {
+                    (x_new, y_new, k_new)
+                } else {
+                    let ev = self.event;
+                    let (xs, ys, ks) = (x, y, k1);
+                    let gt = |t: f64| -> Result<f64, SolveError<S::Error>> {
+                        let yt = self.rk4_step(xs, &ys, &ks, t * h)?;
+                        let v = ev.map_or(0.0, |e| e(xs + t * h, &yt));
+                        if v.is_finite() {
+                            Ok(v)
+                        } else {
+                            Err(SolveError::NonFinite { x: xs + t * h })
+                        }
+                    };
+                    let t = brent(gt, 0.0, gp, 1.0, gn, &EVENT_TOL)?.x;
+                    let xe = if t == 1.0 { x_new } else { x + t * h };
+                    let ye = self.rk4_step(x, &y, &k1, xe - x)?;
+                    let ke = self.f_req(xe, &ye)?;
+                    (xe, ye, ke)
+                };
+                tr.segments.push(Segment::Hermite {
+                    h: xe - x,
+                    f0: k1,
+                    f1: ke,
+                });
+                tr.xs.push(xe);
+                tr.ys.push(ye);
+                tr.event = Some((xe, ye));
+                tr.info = self.info(steps, 0, None, method);
+                return Ok(tr);
+            }
+            g_prev = g_new;
+            tr.segments.push(Segment::Hermite { h, f0: k1, f1: k_new });
+            tr.xs.push(x_new);
+            tr.ys.push(y_new);
+            if last {
+                tr.info = self.info(steps, 0, None, method);
+                return Ok(tr);
+            }
+            x = x_new;
+            y = y_new;
+            k1 = k_new;
+        }
+    }
+}

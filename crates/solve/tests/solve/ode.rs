@@ -1,0 +1,321 @@
+//! ODE integrators against exact solutions; events; every error variant.
+
+use solve::ode::{Method, OdeConfig, OdeSystem, integrate};
+use solve::{Preset, SolveError};
+use std::convert::Infallible;
+use std::f64::consts::{FRAC_PI_2, LN_2};
+
+/// A closure as an infallible system.
+struct F<const N: usize, G: Fn(f64, &[f64; N]) -> [f64; N]>(G);
+impl<const N: usize, G: Fn(f64, &[f64; N]) -> [f64; N]> OdeSystem<N> for F<N, G> {
+    type Error = Infallible;
+    fn rhs(&self, x: f64, y: &[f64; N]) -> Result<[f64; N], Infallible> {
+        Ok((self.0)(x, y))
+    }
+}
+
+#[derive(Debug, thiserror::Error, PartialEq)]
+#[error("rhs refused x = {0}")]
+struct Refused(f64);
+
+/// Fails beyond x = 0.3.
+struct Failing;
+impl OdeSystem<1> for Failing {
+    type Error = Refused;
+    fn rhs(&self, x: f64, y: &[f64; 1]) -> Result<[f64; 1], Refused> {
+        if x > 0.3 { Err(Refused(x)) } else { Ok([-y[0]]) }
+    }
+}
+
+fn dp(rtol: f64, atol: f64) -> OdeConfig {
+    OdeConfig {
+        method: Method::DormandPrince {
+            rtol,
+            atol,
+            initial_step: None,
+            max_steps: 100_000,
+        },
+    }
+}
+
+fn rk4(step: f64) -> OdeConfig {
+    OdeConfig {
+        method: Method::Rk4 {
+            step,
+            max_steps: 1_000_000,
+        },
+    }
+}
+
+/// Tolerance rule for DP: the global error is at most K_DP·(rtol·max|y| + atol), K_DP = 50
+/// (local errors are held to the tolerance; over these O(10)-long contractive or neutral
+/// problems they accumulate over at most a few tens of effective steps).
+const K_DP: f64 = 50.0;
+
+fn max_err<const N: usize>(xs: &[f64], ys: &[[f64; N]], exact: impl Fn(f64) -> [f64; N]) -> f64 {
+    xs.iter()
+        .zip(ys)
+        .map(|(&x, y)| {
+            let e = exact(x);
+            (0..N).map(|j| (y[j] - e[j]).abs()).fold(0.0, f64::max)
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn dormand_prince_meets_tolerance_on_exact_solutions() {
+    let decay = F(|_x, y: &[f64; 1]| [-y[0]]);
+    let osc = F(|_x, y: &[f64; 2]| [y[1], -y[0]]);
+    let lam = 50.0;
+    let logistic = F(move |_x, y: &[f64; 1]| [lam * y[0] * (1.0 - y[0])]);
+    let y0l = 1e-3;
+    let exact_l = move |x: f64| [1.0 / (1.0 + (1.0 / y0l - 1.0) * (-lam * x).exp())];
+    for (rtol, atol) in [(1e-6, 1e-9), (1e-9, 1e-12), (1e-12, 1e-14)] {
+        let cfg = dp(rtol, atol);
+        let t = integrate(&decay, 0.0, [1.0], 10.0, &cfg, None).unwrap();
+        let e = max_err(&t.xs, &t.ys, |x| [(-x).exp()]);
+        println!("decay rtol {rtol:e}: err {e:.2e}, steps {}", t.info.steps);
+        assert!(e <= K_DP * (rtol + atol), "decay rtol {rtol}: {e}");
+        assert_eq!(*t.xs.last().unwrap(), 10.0);
+
+        let t = integrate(&osc, 0.0, [1.0, 0.0], 20.0, &cfg, None).unwrap();
+        let e = max_err(&t.xs, &t.ys, |x| [x.cos(), -x.sin()]);
+        println!("oscillator rtol {rtol:e}: err {e:.2e}, steps {}", t.info.steps);
+        assert!(e <= K_DP * (rtol + atol), "oscillator rtol {rtol}: {e}");
+
+        let t = integrate(&logistic, 0.0, [y0l], 1.0, &cfg, None).unwrap();
+        let e = max_err(&t.xs, &t.ys, exact_l);
+        println!(
+            "logistic rtol {rtol:e}: err {e:.2e}, steps {} rejected {}",
+            t.info.steps, t.info.rejected
+        );
+        assert!(e <= K_DP * (rtol + atol), "logistic rtol {rtol}: {e}");
+        // The recorded estimate is a positive, finite indicator (not a bound).
+        let est = t.info.error_estimate.unwrap();
+        assert!(est > 0.0 && est.is_finite());
+        assert_eq!(t.info.method, cfg.method);
+        assert_eq!(
+            t.info.rhs_evaluations,
+            2 + 6 * (t.info.steps + t.info.rejected),
+            "FSAL: f(x0), 1 for the initial-step estimate, 6 per attempted step"
+        );
+    }
+}
+
+#[test]
+fn dense_output_meets_tolerance_between_steps() {
+    let osc = F(|_x, y: &[f64; 2]| [y[1], -y[0]]);
+    let (rtol, atol) = (1e-9, 1e-12);
+    let t = integrate(&osc, 0.0, [1.0, 0.0], 20.0, &dp(rtol, atol), None).unwrap();
+    let mut worst = 0.0_f64;
+    for i in 0..=2000 {
+        let x = 20.0 * i as f64 / 2000.0;
+        let y = t.at(x).unwrap();
+        worst = worst.max((y[0] - x.cos()).abs()).max((y[1] + x.sin()).abs());
+    }
+    println!("dense output max error {worst:.2e}");
+    assert!(worst <= K_DP * (rtol + atol), "{worst}");
+    assert!(t.at(20.0 + 1e-9).is_none() && t.at(-1e-9).is_none() && t.at(f64::NAN).is_none());
+}
+
+#[test]
+fn rk4_is_fourth_order() {
+    // Harmonic oscillator over [0, 10]; halving h must divide the error by 2^4 = 16. Allowed
+    // observed order 4 ± 0.15 (the asymptotic regime is reached for h ≤ 0.1 here).
+    let osc = F(|_x, y: &[f64; 2]| [y[1], -y[0]]);
+    let err = |h: f64| {
+        let t = integrate(&osc, 0.0, [1.0, 0.0], 10.0, &rk4(h), None).unwrap();
+        assert_eq!(*t.xs.last().unwrap(), 10.0);
+        max_err(&t.xs, &t.ys, |x| [x.cos(), -x.sin()])
+    };
+    let hs = [0.1, 0.05, 0.025, 0.0125];
+    let es: Vec<f64> = hs.iter().map(|&h| err(h)).collect();
+    for w in es.windows(2) {
+        let order = (w[0] / w[1]).log2();
+        println!("RK4 errors {:.3e} -> {:.3e}: order {order:.3}", w[0], w[1]);
+        assert!((order - 4.0).abs() < 0.15, "order {order}");
+    }
+    // Decay: RK4's error constant for y' = -y is |e^{-h} - R(h)| ≈ h^5/120 per step,
+    // so over x ∈ [0, 10] the error is ≤ 10·h^4/120·max e^{-x} ≤ h^4 / 12 (with h = 0.1).
+    let decay = F(|_x, y: &[f64; 1]| [-y[0]]);
+    let t = integrate(&decay, 0.0, [1.0], 10.0, &rk4(0.1), None).unwrap();
+    let e = max_err(&t.xs, &t.ys, |x| [(-x).exp()]);
+    println!("RK4 decay h = 0.1: {e:.3e}");
+    assert!(e <= 0.1f64.powi(4) / 12.0, "{e}");
+    assert_eq!(t.info.steps, 100);
+    assert_eq!(t.info.rhs_evaluations, 1 + 4 * 100);
+    // A step that does not divide the range: the last step is shortened to land on x_end.
+    let t = integrate(&decay, 0.0, [1.0], 1.05, &rk4(0.1), None).unwrap();
+    assert_eq!(t.xs.len(), 12);
+    assert_eq!(*t.xs.last().unwrap(), 1.05);
+    assert!((t.ys.last().unwrap()[0] - (-1.05f64).exp()).abs() <= 0.1f64.powi(4) / 12.0);
+}
+
+#[test]
+fn integrates_backward() {
+    // y' = y from x = 1 down to 0: y(0) = 1.
+    let grow = F(|_x, y: &[f64; 1]| [y[0]]);
+    let e1 = 1f64.exp();
+    let t = integrate(&grow, 1.0, [e1], 0.0, &dp(1e-10, 1e-12), None).unwrap();
+    assert_eq!(*t.xs.last().unwrap(), 0.0);
+    assert!(t.xs.windows(2).all(|w| w[1] < w[0]));
+    let e = max_err(&t.xs, &t.ys, |x| [x.exp()]);
+    println!("backward DP: {e:.2e}");
+    assert!(e <= K_DP * (1e-10 * e1 + 1e-12), "{e}");
+    let mid = t.at(0.5).unwrap()[0];
+    assert!((mid - 0.5f64.exp()).abs() <= K_DP * (1e-10 * e1 + 1e-12));
+    let t = integrate(&grow, 1.0, [e1], 0.0, &rk4(0.01), None).unwrap();
+    assert_eq!(t.xs.len(), 101);
+    let e = max_err(&t.xs, &t.ys, |x| [x.exp()]);
+    // Same rule as the forward decay case: h^4/12 · max|y| = h^4/12 · e.
+    assert!(e <= 0.01f64.powi(4) / 12.0 * e1, "{e}");
+    assert!((t.at(0.505).unwrap()[0] - 0.505f64.exp()).abs() <= 0.01f64.powi(4) * e1);
+    // x0 == x_end: the trajectory is the start point.
+    let t = integrate(&grow, 2.0, [1.0], 2.0, &OdeConfig::default(), None).unwrap();
+    assert_eq!((t.xs.len(), t.info.steps), (1, 0));
+    assert_eq!(t.at(2.0), Some([1.0]));
+}
+
+#[test]
+fn events_are_located_on_the_continuous_solution() {
+    let osc = F(|_x, y: &[f64; 2]| [y[1], -y[0]]);
+    let cross = |_x: f64, y: &[f64; 2]| y[0];
+    // DP: located to the integrator's accuracy, K_DP·tol (|y'| = 1 at the crossing).
+    for p in [Preset::Fast, Preset::Default, Preset::Accurate] {
+        let cfg = OdeConfig::preset(p);
+        let Method::DormandPrince { rtol, atol, .. } = cfg.method else {
+            unreachable!()
+        };
+        let t = integrate(&osc, 0.0, [1.0, 0.0], 10.0, &cfg, Some(&cross)).unwrap();
+        let (xe, ye) = t.event.unwrap();
+        let n = t.xs.len();
+        let h_last = t.xs[n - 2] - t.xs[n - 3];
+        println!(
+            "{p:?}: event error {:.2e} (step {h_last:.2e}, {} steps)",
+            (xe - FRAC_PI_2).abs(),
+            t.info.steps
+        );
+        assert!((xe - FRAC_PI_2).abs() <= K_DP * (rtol + atol), "{p:?}: {xe}");
+        assert!(ye[0].abs() <= 1e-14, "g(x_event) = {}", ye[0]);
+        assert_eq!((t.xs[n - 1], t.ys[n - 1]), (xe, ye));
+        // Not a step end: the refined point is far (relative to its accuracy) from both
+        // neighbouring step ends.
+        assert!((t.xs[n - 2] - FRAC_PI_2).abs() > 1e3 * (xe - FRAC_PI_2).abs());
+    }
+    // RK4, step 0.1: grid points 1.5, 1.6 are 0.03-0.07 from π/2; refined by re-stepping,
+    // the error is RK4's: ≤ h^4/12 as above.
+    let t = integrate(&osc, 0.0, [1.0, 0.0], 10.0, &rk4(0.1), Some(&cross)).unwrap();
+    let (xe, _) = t.event.unwrap();
+    println!("RK4 h=0.1 event error {:.2e}", (xe - FRAC_PI_2).abs());
+    assert!((xe - FRAC_PI_2).abs() <= 0.1f64.powi(4) / 12.0, "{xe}");
+    assert!((t.at(1.55).unwrap()[0] - 1.55f64.cos()).abs() <= 0.1f64.powi(4));
+
+    // A mass-like integral m(x) = ∫ e^{-x} reaching 1/2 at x = ln 2.
+    let mass = F(|x, _y: &[f64; 1]| [(-x).exp()]);
+    let target = |_x: f64, y: &[f64; 1]| y[0] - 0.5;
+    let t = integrate(&mass, 0.0, [0.0], 5.0, &OdeConfig::default(), Some(&target)).unwrap();
+    let (xe, ye) = t.event.unwrap();
+    println!("mass event DP error {:.2e}", (xe - LN_2).abs());
+    // |dm/dx| = 1/2 at the event: x error ≤ 2·K_DP·tol.
+    assert!((xe - LN_2).abs() <= 2.0 * K_DP * (1e-9 + 1e-12), "{xe}");
+    assert!((ye[0] - 0.5).abs() <= 1e-15);
+    let t = integrate(&mass, 0.0, [0.0], 5.0, &rk4(0.25), Some(&target)).unwrap();
+    let (xe, _) = t.event.unwrap();
+    println!("mass event RK4 h=0.25 error {:.2e}", (xe - LN_2).abs());
+    // Quadrature case of RK4 = Simpson: error per step ≤ h^5/2880·max|f''''|, ·2 for dm/dx.
+    assert!((xe - LN_2).abs() <= 2.0 * 0.25f64.powi(4) / 2880.0, "{xe}");
+    // Backward with an event: from x = 5 down, m decreasing from its value at 5.
+    let m5 = 1.0 - (-5f64).exp();
+    let t = integrate(&mass, 5.0, [m5], 0.0, &OdeConfig::default(), Some(&target)).unwrap();
+    assert!((t.event.unwrap().0 - LN_2).abs() <= 2.0 * K_DP * (1e-9 * m5 + 1e-12));
+    // No crossing: no event, ends at x_end.
+    let never = |_x: f64, _y: &[f64; 1]| 1.0;
+    let t = integrate(&mass, 0.0, [0.0], 5.0, &OdeConfig::default(), Some(&never)).unwrap();
+    assert!(t.event.is_none() && *t.xs.last().unwrap() == 5.0);
+}
+
+#[test]
+fn every_error_variant() {
+    let decay = F(|_x, y: &[f64; 1]| [-y[0]]);
+    // MaxSteps, both methods.
+    let few = OdeConfig {
+        method: Method::DormandPrince {
+            rtol: 1e-12,
+            atol: 1e-14,
+            initial_step: None,
+            max_steps: 5,
+        },
+    };
+    assert!(matches!(
+        integrate(&decay, 0.0, [1.0], 100.0, &few, None),
+        Err(SolveError::MaxSteps { steps: 5, .. })
+    ));
+    let few = OdeConfig {
+        method: Method::Rk4 {
+            step: 1.0,
+            max_steps: 10,
+        },
+    };
+    assert!(matches!(
+        integrate(&decay, 0.0, [1.0], 100.0, &few, None),
+        Err(SolveError::MaxSteps { steps: 10, x }) if x == 10.0
+    ));
+    // StepSizeTooSmall: y' = y² blows up at x = 1.
+    let blow = F(|_x, y: &[f64; 1]| [y[0] * y[0]]);
+    match integrate(&blow, 0.0, [1.0], 2.0, &OdeConfig::default(), None) {
+        Err(SolveError::StepSizeTooSmall { x, step }) => {
+            println!("blow-up stopped at x = {x}, step {step:e}");
+            assert!((x - 1.0).abs() < 1e-6 && step < 1e-12);
+        }
+        other => panic!("{other:?}"),
+    }
+    // NonFinite: NaN start, NaN derivative, NaN event; RK4 meeting a NaN stage.
+    let nan = F(|_x, _y: &[f64; 1]| [f64::NAN]);
+    assert!(matches!(
+        integrate(&decay, 0.0, [f64::NAN], 1.0, &OdeConfig::default(), None),
+        Err(SolveError::NonFinite { x: 0.0 })
+    ));
+    assert!(matches!(
+        integrate(&nan, 0.0, [1.0], 1.0, &OdeConfig::default(), None),
+        Err(SolveError::NonFinite { x: 0.0 })
+    ));
+    let bad_event = |x: f64, _y: &[f64; 1]| if x > 0.5 { f64::NAN } else { 1.0 };
+    assert!(matches!(
+        integrate(&decay, 0.0, [1.0], 1.0, &OdeConfig::default(), Some(&bad_event)),
+        Err(SolveError::NonFinite { x }) if x > 0.5
+    ));
+    let late_nan = F(|x, y: &[f64; 1]| [if x > 0.5 { f64::NAN } else { -y[0] }]);
+    assert!(matches!(
+        integrate(&late_nan, 0.0, [1.0], 1.0, &rk4(0.1), None),
+        Err(SolveError::NonFinite { x }) if x > 0.5 && x <= 0.6 + 1e-12
+    ));
+    // DP cannot step past a NaN wall: it shrinks onto it and reports the step size.
+    assert!(matches!(
+        integrate(&late_nan, 0.0, [1.0], 1.0, &OdeConfig::default(), None),
+        Err(SolveError::StepSizeTooSmall { x, .. }) if (x - 0.5).abs() < 1e-9
+    ));
+    // System: the caller's error, unchanged.
+    for cfg in [OdeConfig::default(), rk4(0.1)] {
+        match integrate(&Failing, 0.0, [1.0], 1.0, &cfg, None) {
+            Err(SolveError::System(Refused(x))) => assert!(x > 0.3),
+            other => panic!("{other:?}"),
+        }
+    }
+    // InvalidConfig names the setting.
+    let bad = |rtol: f64, atol: f64| match integrate(&decay, 0.0, [1.0], 1.0, &dp(rtol, atol), None) {
+        Err(SolveError::InvalidConfig { name, .. }) => name,
+        other => panic!("{other:?}"),
+    };
+    assert_eq!(bad(f64::NAN, 1e-9), "rtol");
+    assert_eq!(bad(2.0, 1e-9), "rtol");
+    assert_eq!(bad(1e-6, -1.0), "atol");
+    assert_eq!(bad(0.0, 0.0), "atol");
+    assert!(matches!(
+        integrate(&decay, 0.0, [1.0], 1.0, &rk4(0.0), None),
+        Err(SolveError::InvalidConfig { name: "step", .. })
+    ));
+    assert!(matches!(
+        integrate(&decay, 0.0, [1.0], f64::INFINITY, &OdeConfig::default(), None),
+        Err(SolveError::InvalidConfig { name: "x_end", .. })
+    ));
+}
