@@ -4,6 +4,8 @@
 //! its table (CSV rounded to [`Table::significant_digits`], JSON with the parameters) and plot.
 //! The test `tests/figures.rs` runs the same checks and pins each table with an insta snapshot.
 
+mod ch4a;
+mod ch4b;
 mod foundation;
 pub mod svg;
 
@@ -158,5 +160,8 @@ impl Figure {
 
 /// Every figure, in order.
 pub fn registry() -> Vec<Figure> {
-    foundation::figures()
+    let mut figures = foundation::figures();
+    figures.extend(ch4a::figures());
+    figures.extend(ch4b::figures());
+    figures
 }

@@ -69,8 +69,7 @@ pub fn render(table: &Table, spec: &PlotSpec) -> String {
     let _ = writeln!(s, r#"<rect width="100%" height="100%" fill="white"/>"#);
     let _ = writeln!(
         s,
-        r#"<text x="{}" y="24" text-anchor="middle" font-size="15">{}</text>"#,
-        (ML + W - MR) / 2.0,
+        r#"<text x="12" y="24" text-anchor="start" font-size="14">{}</text>"#,
         esc(table.title)
     );
     let _ = writeln!(

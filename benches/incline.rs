@@ -1,0 +1,96 @@
+//! Cost of the Chapter 4 solves (issue 3 targets: one steady solve with anisotropic vibration
+//! at the `default` preset ≤ 1 ms; the Fig. 4.8 sweep ≤ 100 ms). Results and the work-precision
+//! table: `docs/performance.md`.
+//!
+//! Run: `cargo bench --bench incline -- --warm-up-time 1 --measurement-time 5`.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use incline::scene::StatisticalVibration;
+use incline::{Model, Scene};
+use std::f64::consts::FRAC_PI_6;
+use std::hint::black_box;
+
+/// α = 1, V_t² = V_n² = 1.5, V_τ² = 0, b₁₂ = 0.75 (ζ = 60°): anisotropic, b₁₂ ≠ 0, B₂₃ = 0.
+fn anisotropic_incline() -> Scene {
+    let vib = StatisticalVibration {
+        alpha: 1.0,
+        vt2: 1.5,
+        vn2: 1.5,
+        vtau2: 0.0,
+        b12: 0.75,
+        ..Default::default()
+    };
+    Scene::simple(0.9, 0.9, FRAC_PI_6, vib, 13.5, 6.6)
+}
+
+/// Fig. 4.2: horizontal bed, α = 2, purely normal vibration (V_n² = 3), m_t = 5.
+fn horizontal_bed() -> Scene {
+    let vib = StatisticalVibration {
+        alpha: 2.0,
+        vt2: 0.0,
+        vn2: 3.0,
+        vtau2: 0.0,
+        ..Default::default()
+    };
+    Scene::simple(0.9, 0.9, FRAC_PI_6, vib, 0.0, 5.0)
+}
+
+/// Fig. 4.8: α = 0, θ = π/6, e = e_w = 0.9, φ = 13.5°, w_top prescribed (hold-up m_t is an
+/// output): 40 points w_top = 0.025 k, k = 1..40 (the three flows of Fig. 4.9 at m_t = 6.6 have
+/// w_top = 0.112, 0.247, 0.536).
+fn fig_4_8_scenes() -> Vec<Scene> {
+    (1..=40)
+        .map(|k| {
+            let mut s = Scene::simple(0.9, 0.9, FRAC_PI_6, StatisticalVibration::default(), 13.5, 1.0);
+            s.flow.m_t = None;
+            s.flow.w_top = Some(0.025 * f64::from(k));
+            s
+        })
+        .collect()
+}
+
+fn solves(c: &mut Criterion) {
+    let mut g = c.benchmark_group("incline");
+    g.sample_size(10);
+
+    let aniso = Model::new(&anisotropic_incline()).expect("valid scene");
+    g.bench_function("solve/anisotropic-incline/default", |b| {
+        b.iter(|| black_box(&aniso).solve().expect("steady flow"))
+    });
+
+    // One integration at the root of the scene above: the unit the solve repeats
+    // (72 scan shots + Brent iterations + the final shot).
+    let w_root = aniso.solve().expect("steady flow").solutions[0].scalars.w_top;
+    g.bench_function("shot/anisotropic-incline/default", |b| {
+        b.iter(|| {
+            black_box(&aniso)
+                .residual_for_holdup(black_box(w_root), 6.6)
+                .expect("shot")
+                .1
+                .residual
+        })
+    });
+
+    let scenes = fig_4_8_scenes();
+    g.bench_function("sweep/fig4.8/40-points/default", |b| {
+        b.iter(|| {
+            let mut bases = 0;
+            for s in &scenes {
+                // A point with no base below m_max is a valid outcome of the sweep.
+                if let Ok(f) = Model::new(black_box(s)).expect("valid scene").solve() {
+                    bases += f.solutions.len();
+                }
+            }
+            bases
+        })
+    });
+
+    let bed = Model::new(&horizontal_bed()).expect("valid scene");
+    g.bench_function("solve/horizontal-bed-fig4.2/default", |b| {
+        b.iter(|| black_box(&bed).solve().expect("steady flow"))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, solves);
+criterion_main!(benches);

@@ -1,0 +1,57 @@
+//! The `granbc` command: steady flows of Chapter 4 from TOML scene files.
+//!
+//! This crate owns every file format of granbc (the incline layer owns scenes and models):
+//! TOML scenes in ([`scene_io`]), CSV, JSON and SVG out ([`report`], [`sweep`]). The binary
+//! `granbc` has three subcommands:
+//!
+//! - `granbc run SCENE.toml [--out DIR] [--format csv|json] [--plot]` — every steady flow of
+//!   the scene, its scalars (β, ṁ (4.24), slip, u_top, u_bottom, ū, ν̄, w̄, w_top, w_base)
+//!   and profiles ν(Y), w(Y), u(Y);
+//! - `granbc sweep SCENE.toml --param KEY --from A --to B --steps N [--param2 …]` — the
+//!   scalars over a grid of one or two dotted scene keys, in parallel (rayon), identical to a
+//!   serial run;
+//! - `granbc describe SCENE.toml` — the model terms the scene activates and the solver
+//!   settings.
+//!
+//! A bad scene names the key and its allowed range ([`CliError`]); no input makes it panic.
+//!
+//! ```
+//! use granbc_cli::scene_io::parse_scene;
+//! use granbc_cli::report::run_scene;
+//!
+//! // Fig. 4.2: a horizontal bed (φ = 0) vibrated normally, α = 2, V_n² = 3, θ = π/6.
+//! let doc = parse_scene(r#"
+//!     [material]
+//!     e = 0.9
+//!     e_w = 0.9
+//!     [base]
+//!     theta = 0.5235987755982988
+//!     [vibration.statistical]
+//!     alpha = 2.0
+//!     vt2 = 0.0
+//!     vn2 = 3.0
+//!     vtau2 = 0.0
+//!     [flow]
+//!     m_t = 5.0
+//!     [solver]
+//!     preset = "fast"
+//! "#)?;
+//! let report = run_scene(&doc.scene)?;
+//! assert_eq!(report.solutions.len(), 1);
+//! let json: serde_json::Value = serde_json::from_str(&report.json()?).unwrap();
+//! assert_eq!(json["solutions"][0]["profiles"]["Y"].as_array().unwrap().len(), 101);
+//!
+//! // An unknown key is refused and named with its full path.
+//! let err = parse_scene("[material]\ne = 0.9\ne_w = 0.9\nnu_max = 0.6\n").unwrap_err();
+//! assert_eq!(err.key(), Some("material.nu_max"));
+//! # Ok::<(), granbc_cli::CliError>(())
+//! ```
+
+pub mod cli;
+mod error;
+pub mod range;
+pub mod report;
+pub mod scene_io;
+pub mod sweep;
+
+pub use error::CliError;

@@ -1,0 +1,192 @@
+//! Scene files: TOML text → validated [`Scene`], with errors that name the dotted key, and
+//! edits of one key (for sweeps) on the parsed document.
+
+use crate::CliError;
+use incline::Scene;
+use std::path::Path;
+
+/// A scene as read from a file: the parsed document (edited by sweeps) and the scene it
+/// deserializes to.
+#[derive(Debug, Clone)]
+pub struct SceneDoc {
+    /// The TOML document.
+    pub table: toml::Table,
+    /// The scene (already validated by [`Scene::validate`]).
+    pub scene: Scene,
+}
+
+/// 1-based line of a byte offset.
+fn line_of(text: &str, offset: usize) -> usize {
+    text.as_bytes()[..offset.min(text.len())]
+        .iter()
+        .filter(|b| **b == b'\n')
+        .count()
+        + 1
+}
+
+/// The text between the first pair of backticks in `s`.
+fn backticked(s: &str) -> Option<&str> {
+    let a = s.find('`')?;
+    let b = s[a + 1..].find('`')?;
+    Some(&s[a + 1..a + 1 + b])
+}
+
+/// Deserializes a scene from TOML text without validating it. An unknown key becomes
+/// [`CliError::UnknownKey`] with its full dotted path; a wrongly typed value
+/// [`CliError::BadValue`] naming its key.
+///
+/// # Errors
+/// [`CliError::Syntax`], [`CliError::UnknownKey`], [`CliError::BadValue`].
+pub fn deserialize_scene(text: &str) -> Result<Scene, CliError> {
+    let de = toml::Deserializer::parse(text).map_err(|e| CliError::Syntax {
+        message: e.to_string(),
+    })?;
+    serde_path_to_error::deserialize::<_, Scene>(de).map_err(|e| {
+        let path = e.path().to_string();
+        let inner = e.into_inner();
+        let line = inner.span().map(|s| line_of(text, s.start));
+        let message = inner.message().to_string();
+        let join = |leaf: &str| {
+            if path == "." || path.is_empty() {
+                leaf.to_string()
+            } else {
+                format!("{path}.{leaf}")
+            }
+        };
+        if let Some(rest) = message.strip_prefix("unknown field ") {
+            let field = backticked(rest).unwrap_or(rest);
+            let allowed = rest
+                .split_once("expected ")
+                .map_or("none".to_string(), |(_, a)| a.replace("one of ", ""));
+            // The path already ends with the unknown field (serde_path_to_error records
+            // the key before the field visitor refuses it).
+            let key = if path == field || path.ends_with(&format!(".{field}")) {
+                path.clone()
+            } else {
+                join(field)
+            };
+            CliError::UnknownKey { key, allowed, line }
+        } else if let Some(rest) = message.strip_prefix("unknown variant ") {
+            let allowed = rest
+                .split_once("expected ")
+                .map_or("none".to_string(), |(_, a)| a.replace("one of ", ""));
+            CliError::UnknownKey {
+                key: join(backticked(rest).unwrap_or(rest)),
+                allowed,
+                line,
+            }
+        } else if let Some(rest) = message.strip_prefix("missing field ") {
+            CliError::BadValue {
+                key: join(backticked(rest).unwrap_or(rest)),
+                message: "required key is missing".into(),
+                line,
+            }
+        } else {
+            CliError::BadValue {
+                key: path,
+                message,
+                line,
+            }
+        }
+    })
+}
+
+/// Parses and validates a scene from TOML text.
+///
+/// # Errors
+/// As [`deserialize_scene`], and the range errors of [`Scene::validate`] mapped to the
+/// scene keys ([`CliError::OutOfRange`], [`CliError::KeyChoice`]).
+pub fn parse_scene(text: &str) -> Result<SceneDoc, CliError> {
+    let table: toml::Table = text.parse().map_err(|e: toml::de::Error| CliError::Syntax {
+        message: e.to_string(),
+    })?;
+    let scene = deserialize_scene(text)?;
+    scene.validate()?;
+    Ok(SceneDoc { table, scene })
+}
+
+/// Reads and validates a scene file.
+///
+/// # Errors
+/// [`CliError::Io`] and those of [`parse_scene`].
+pub fn load_scene(path: &Path) -> Result<SceneDoc, CliError> {
+    let text = std::fs::read_to_string(path).map_err(|source| CliError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    parse_scene(&text)
+}
+
+/// The document path of a dotted scene key: `vibration.alpha` (the variant omitted) means
+/// the parameter of whichever vibration form the scene uses.
+fn resolve(table: &toml::Table, key: &str) -> Vec<String> {
+    let mut parts: Vec<String> = key.split('.').map(str::to_string).collect();
+    if parts.len() == 2 && parts[0] == "vibration" && parts[1] != "statistical" && parts[1] != "harmonic" {
+        let variant = table
+            .get("vibration")
+            .and_then(|v| v.as_table())
+            .and_then(|t| t.keys().next().cloned())
+            .unwrap_or_else(|| "statistical".to_string());
+        parts.insert(1, variant);
+    }
+    parts
+}
+
+/// The canonical dotted form of a sweep key for this document (`vibration.alpha` →
+/// `vibration.statistical.alpha`).
+pub fn canonical_key(table: &toml::Table, key: &str) -> String {
+    resolve(table, key).join(".")
+}
+
+/// Sets the dotted key to `value` in the document (creating tables on the way), keeping an
+/// integer key an integer when `value` is integral.
+///
+/// # Errors
+/// [`CliError::BadValue`] when a prefix of the key is not a table, or an integer key gets a
+/// non-integral value.
+pub fn set_key(table: &mut toml::Table, key: &str, value: f64) -> Result<(), CliError> {
+    let parts = resolve(table, key);
+    let bad = |message: String| CliError::BadValue {
+        key: key.to_string(),
+        message,
+        line: None,
+    };
+    if parts.iter().any(String::is_empty) {
+        return Err(bad("empty key segment".into()));
+    }
+    let (leaf, prefix) = parts.split_last().ok_or_else(|| bad("empty key".into()))?;
+    let mut t = table;
+    for p in prefix {
+        let entry = t
+            .entry(p.clone())
+            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        t = entry
+            .as_table_mut()
+            .ok_or_else(|| bad(format!("`{p}` is not a table")))?;
+    }
+    let new = match t.get(leaf) {
+        Some(toml::Value::Integer(_)) => {
+            if value.fract() != 0.0 || value.abs() > 9.0e15 {
+                return Err(bad(format!("takes an integer, got {value}")));
+            }
+            toml::Value::Integer(value as i64)
+        }
+        _ => toml::Value::Float(value),
+    };
+    t.insert(leaf.clone(), new);
+    Ok(())
+}
+
+/// A scene from an edited document (serialized back to TOML and parsed, so that every error
+/// has the same form as for a file).
+///
+/// # Errors
+/// As [`parse_scene`].
+pub fn scene_from_table(table: &toml::Table) -> Result<Scene, CliError> {
+    let text = toml::to_string(table).map_err(|e| CliError::Syntax {
+        message: e.to_string(),
+    })?;
+    let scene = deserialize_scene(&text)?;
+    scene.validate()?;
+    Ok(scene)
+}

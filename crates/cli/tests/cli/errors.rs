@@ -1,0 +1,153 @@
+//! Bad scenes name the key and the allowed range; impossible requests say what was searched
+//! and where the steady range is; nothing panics.
+
+use crate::example;
+use granbc_cli::CliError;
+use granbc_cli::report::run_scene;
+use granbc_cli::scene_io::parse_scene;
+use granbc_cli::sweep::{Axis, SweepSpec, run_sweep};
+
+/// The Fig. 4.9 example without its comments (so that edits hit only keys).
+fn fig09() -> String {
+    std::fs::read_to_string(example("fig4_09_three_flows"))
+        .unwrap()
+        .lines()
+        .filter(|l| !l.trim_start().starts_with('#'))
+        .map(|l| format!("{l}\n"))
+        .collect()
+}
+
+#[test]
+fn unknown_key_is_named_with_its_path_and_the_allowed_keys() {
+    let text = fig09().replace("m_t = 6.6", "m_t = 6.6\nmt = 3");
+    let e = parse_scene(&text).unwrap_err();
+    let msg = e.to_string();
+    assert!(
+        matches!(e, CliError::UnknownKey { ref key, line: Some(_), .. } if key == "flow.mt"),
+        "{msg}"
+    );
+    assert!(msg.contains("`m_t`") && msg.contains("`phi_deg`"), "{msg}");
+    assert_eq!(e.exit_code(), 2);
+    // An unknown table and an unknown vibration form.
+    let e = parse_scene(&format!("{}\n[solvr]\npreset = \"fast\"\n", fig09())).unwrap_err();
+    assert_eq!(e.key(), Some("solvr"), "{e}");
+    let e = parse_scene(&fig09().replace("[flow]", "[vibration.random]\nalpha = 1.0\n[flow]")).unwrap_err();
+    assert_eq!(e.key(), Some("vibration.random"), "{e}");
+    assert!(e.to_string().contains("`statistical`"), "{e}");
+}
+
+#[test]
+fn out_of_range_values_name_key_and_range() {
+    let vib = "[vibration.statistical]\nalpha = 1.0\nvt2 = 0.0\nvn2 = 3.0\nvtau2 = 0.0\n[flow]";
+    let cases: [(String, &str, &str); 6] = [
+        (fig09().replace("e = 0.9", "e = 1.5"), "material.e", "(0, 1]"),
+        (
+            fig09().replace("phi_deg = 13.5", "phi_deg = 60.0"),
+            "flow.phi_deg",
+            "[0, 45]",
+        ),
+        (
+            fig09().replace("theta = 0.5235987755982988", "theta = 2.0"),
+            "base.theta",
+            "(0, pi/2]",
+        ),
+        (
+            fig09().replace("[flow]", &vib.replace("vn2 = 3.0", "vn2 = 3.5")),
+            "vibration.statistical.vn2",
+            "[0, 3]",
+        ),
+        (
+            fig09().replace("[flow]", &vib.replace("alpha = 1.0", "alpha = -1.0")),
+            "vibration.statistical.alpha",
+            "[0, ",
+        ),
+        (
+            fig09().replace(
+                "[flow]",
+                &vib.replace("vn2 = 3.0\nvtau2 = 0.0", "vn2 = 2.0\nvtau2 = 1.0\nb23 = 0.5"),
+            ),
+            "vibration.statistical.b23",
+            "{0}",
+        ),
+    ];
+    for (text, key, range) in cases {
+        let e = parse_scene(&text).unwrap_err();
+        let msg = e.to_string();
+        assert_eq!(e.key(), Some(key), "{msg}");
+        assert!(msg.contains(range), "{msg}");
+        assert_eq!(e.exit_code(), 2);
+    }
+}
+
+#[test]
+fn wrong_types_and_missing_keys() {
+    let e = parse_scene(&fig09().replace("m_t = 6.6", "m_t = \"six\"")).unwrap_err();
+    assert!(
+        matches!(e, CliError::BadValue { ref key, .. } if key == "flow.m_t"),
+        "{e}"
+    );
+    let e = parse_scene("[material]\ne = 0.9\ne_w = 0.9\n[flow]\nm_t = 1.0\n").unwrap_err();
+    assert_eq!(e.key(), Some("base"), "{e}");
+    let e = parse_scene(&fig09().replace("m_t = 6.6", "m_t = 6.6\nw_top = 0.3")).unwrap_err();
+    assert!(matches!(e, CliError::KeyChoice { .. }), "{e}");
+    assert!(e.to_string().contains("flow.m_t, flow.w_top"), "{e}");
+}
+
+#[test]
+fn garbage_never_panics() {
+    for text in [
+        "",
+        "[[",
+        "material = 3",
+        "[material]\ne = nan\ne_w = 0.9",
+        "\u{0}\u{1}",
+        "[flow]\nphi_deg = inf",
+    ] {
+        assert!(parse_scene(text).is_err(), "{text:?} was accepted");
+    }
+}
+
+#[test]
+fn phi_above_the_steady_range_says_so_and_gives_the_range() {
+    let doc = parse_scene(&fig09().replace("phi_deg = 13.5", "phi_deg = 20.0")).unwrap();
+    let e = run_scene(&doc.scene).unwrap_err();
+    let msg = e.to_string();
+    assert!(matches!(e, CliError::NoSteadyFlow { .. }), "{msg}");
+    assert_eq!(e.exit_code(), 3);
+    assert!(
+        msg.contains("w_top in [0.000001, 20]"),
+        "searched range missing: {msg}"
+    );
+    assert!(msg.contains("outside the steady range"), "{msg}");
+    // The steady range reported contains the scene's own phi = 13.5 deg (three flows there).
+    let lo_hi = msg
+        .split("phi in [")
+        .nth(1)
+        .and_then(|s| s.split(']').next())
+        .unwrap();
+    let v: Vec<f64> = lo_hi.split(',').map(|x| x.trim().parse().unwrap()).collect();
+    assert!(v[0] <= 13.5 && 13.5 <= v[1] && v[1] < 20.0, "{msg}");
+}
+
+#[test]
+fn bad_sweeps_are_refused() {
+    let doc = parse_scene(&fig09()).unwrap();
+    let spec = |key: &str, steps| SweepSpec {
+        axes: vec![Axis {
+            key: key.into(),
+            from: 13.0,
+            to: 14.0,
+            steps,
+            log: false,
+        }],
+        complement: None,
+        same: Vec::new(),
+    };
+    let e = run_sweep(&doc, &spec("flow.phii_deg", 3), false).unwrap_err();
+    assert_eq!(e.key(), Some("flow.phii_deg"), "{e}");
+    let e = run_sweep(&doc, &spec("flow.phi_deg", 0), false).unwrap_err();
+    assert!(matches!(e, CliError::Sweep(_)), "{e}");
+    // w_top on a hold-up scene conflicts with m_t.
+    let e = run_sweep(&doc, &spec("flow.w_top", 2), false).unwrap_err();
+    assert!(matches!(e, CliError::KeyChoice { .. }), "{e}");
+}

@@ -1,0 +1,135 @@
+//! Sweeps: parallel points give byte-identical tables to a serial (one-thread) run, and a
+//! sweep point equals the run of the same scene.
+
+use crate::example;
+use granbc_cli::report::{Format, run_scene};
+use granbc_cli::scene_io::{load_scene, parse_scene};
+use granbc_cli::sweep::{Axis, SweepSpec, run_sweep};
+
+fn spec() -> SweepSpec {
+    SweepSpec {
+        axes: vec![
+            Axis {
+                key: "flow.phi_deg".into(),
+                from: 0.0,
+                to: 10.0,
+                steps: 5,
+                log: false,
+            },
+            Axis {
+                key: "vibration.alpha".into(),
+                from: 1.0,
+                to: 2.0,
+                steps: 2,
+                log: false,
+            },
+        ],
+        complement: None,
+        same: Vec::new(),
+    }
+}
+
+#[test]
+fn parallel_equals_serial_byte_for_byte() {
+    let doc = load_scene(&example("fig4_16_phase_180")).unwrap();
+    let serial_pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
+    let serial = serial_pool.install(|| run_sweep(&doc, &spec(), false)).unwrap();
+    // The global pool, and an explicit 4-thread pool so the test is parallel on any machine.
+    let global = run_sweep(&doc, &spec(), false).unwrap();
+    let four = rayon::ThreadPoolBuilder::new().num_threads(4).build().unwrap();
+    let parallel = four.install(|| run_sweep(&doc, &spec(), true)).unwrap();
+    for f in [Format::Csv, Format::Json] {
+        let s = serial.text(f).unwrap();
+        assert_eq!(s.as_bytes(), global.text(f).unwrap().as_bytes());
+        assert_eq!(s.as_bytes(), parallel.text(f).unwrap().as_bytes());
+    }
+    assert_eq!(serial.keys, ["flow.phi_deg", "vibration.statistical.alpha"]);
+    assert_eq!(serial.points.len(), 10);
+    // The second axis varies fastest.
+    assert_eq!(serial.points[1].params, [0.0, 2.0]);
+    assert!(serial.points.iter().all(|p| p.outcome.is_ok()));
+}
+
+#[test]
+fn a_sweep_point_equals_the_run_of_its_scene() {
+    let doc = load_scene(&example("fig4_16_phase_180")).unwrap();
+    let table = run_sweep(&doc, &spec(), false).unwrap();
+    // Point (phi = 5, alpha = 2) against the edited scene run directly.
+    let text = std::fs::read_to_string(example("fig4_16_phase_180"))
+        .unwrap()
+        .replace("phi_deg = 2.12", "phi_deg = 5.0");
+    let run = run_scene(&parse_scene(&text).unwrap().scene).unwrap();
+    let point = table.points.iter().find(|p| p.params == [5.0, 2.0]).unwrap();
+    let sols = point.outcome.as_ref().unwrap();
+    assert_eq!(sols.len(), run.solutions.len());
+    assert_eq!(sols[0].scalars, run.solutions[0].scalars);
+}
+
+#[test]
+fn complement_and_same_keys() {
+    let doc = load_scene(&example("fig4_03_bed_normal_fraction")).unwrap();
+    let spec = SweepSpec {
+        axes: vec![Axis {
+            key: "vibration.vn2".into(),
+            from: 0.0,
+            to: 3.0,
+            steps: 4,
+            log: false,
+        }],
+        complement: Some(("vibration.vt2".into(), 3.0)),
+        same: Vec::new(),
+    };
+    let t = run_sweep(&doc, &spec, false).unwrap();
+    assert!(t.points.iter().all(|p| p.outcome.is_ok()), "{:?}", t.points);
+    // Fig. 4.3: the bed gets deeper as V_n^2 rises (tangential energy turned normal).
+    let beta: Vec<f64> = t
+        .points
+        .iter()
+        .map(|p| p.outcome.as_ref().unwrap()[0].scalars.beta)
+        .collect();
+    assert!(beta.windows(2).all(|w| w[1] > w[0]), "{beta:?}");
+    let csv = t.csv();
+    assert!(csv.starts_with("vibration.statistical.vn2,label,m_t,"), "{csv}");
+    assert_eq!(csv.lines().count(), 5);
+
+    let doc = load_scene(&example("fig4_06_incline_range_theta")).unwrap();
+    let spec = SweepSpec {
+        axes: vec![Axis {
+            key: "material.e".into(),
+            from: 0.85,
+            to: 0.95,
+            steps: 2,
+            log: false,
+        }],
+        complement: None,
+        same: vec!["material.e_w".into()],
+    };
+    let t = run_sweep(&doc, &spec, false).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&t.json().unwrap()).unwrap();
+    assert_eq!(v["points"].as_array().unwrap().len(), 2);
+    assert_eq!(v["points"][1]["params"]["material.e"], 0.95);
+    assert!(v["points"][1]["error"].is_null());
+}
+
+#[test]
+fn points_without_a_flow_are_rows_not_failures() {
+    let doc = load_scene(&example("fig4_09_three_flows")).unwrap();
+    let spec = SweepSpec {
+        axes: vec![Axis {
+            key: "flow.phi_deg".into(),
+            from: 13.5,
+            to: 25.0,
+            steps: 2,
+            log: false,
+        }],
+        complement: None,
+        same: Vec::new(),
+    };
+    let t = run_sweep(&doc, &spec, false).unwrap();
+    assert_eq!(t.points[0].outcome.as_ref().map(Vec::len), Ok(3));
+    let err = t.points[1].outcome.as_ref().unwrap_err();
+    assert!(err.contains("no steady flow"), "{err}");
+    let csv = t.csv();
+    assert_eq!(csv.lines().count(), 1 + 3 + 1);
+    assert!(csv.lines().last().unwrap().ends_with('"'), "{csv}");
+}
