@@ -58,9 +58,18 @@ fn solves(c: &mut Criterion) {
         b.iter(|| black_box(&aniso).solve().expect("steady flow"))
     });
 
-    // One integration at the root of the scene above: the unit the solve repeats
-    // (72 scan shots + Brent iterations + the final shot).
+    // The same flow from a guess 1 % off (a sweep or continuation step): no scan.
     let w_root = aniso.solve().expect("steady flow").solutions[0].scalars.w_top;
+    g.bench_function("solve-near/anisotropic-incline/default", |b| {
+        b.iter(|| {
+            black_box(&aniso)
+                .solve_near(black_box(1.01 * w_root))
+                .expect("steady flow")
+        })
+    });
+
+    // The units a solve repeats: one full shot at the root (profiles, quadratures), one
+    // residual of the four-component core at the preset's and at the scan's tolerances.
     g.bench_function("shot/anisotropic-incline/default", |b| {
         b.iter(|| {
             black_box(&aniso)
@@ -68,6 +77,23 @@ fn solves(c: &mut Criterion) {
                 .expect("shot")
                 .1
                 .residual
+        })
+    });
+    g.bench_function("core-residual/anisotropic-incline/default", |b| {
+        b.iter(|| {
+            black_box(&aniso)
+                .holdup_residual(black_box(w_root), 6.6)
+                .expect("shot")
+        })
+    });
+    let mut scan = anisotropic_incline();
+    scan.solver.rtol = Some(scan.solver.scan_rtol);
+    let scan = Model::new(&scan).expect("valid scene");
+    g.bench_function("core-residual/anisotropic-incline/scan-tolerance", |b| {
+        b.iter(|| {
+            black_box(&scan)
+                .holdup_residual(black_box(w_root), 6.6)
+                .expect("shot")
         })
     });
 

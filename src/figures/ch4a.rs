@@ -9,10 +9,15 @@
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use super::{Figure, FigureError, PlotSpec, Table};
+use incline::branch::{
+    BranchFlow, FoldKind, HoldupBranch, HoldupBranchConfig, PhiBranchConfig, existence_edge,
+    trace_holdup_branch,
+};
 use incline::scene::{DEFAULT_NU_TOP, StatisticalVibration};
 use incline::{InclineError, Model, Scalars, Scene, Solution, checks};
 use solve::root::{RootConfig, find_root};
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_6, PI};
+use std::sync::OnceLock;
 
 pub(super) fn figures() -> Vec<Figure> {
     vec![
@@ -63,7 +68,8 @@ pub(super) fn figures() -> Vec<Figure> {
             caption: "Figure 4.6: The variation with bumpiness theta of the minimum and maximum angles phi for \
                       steady flows when alpha = 0 and e = e_w = .9. Ours: phi_max is the largest phi at which a \
                       cold flow (free-surface w = 1e-3) has a base; phi_beta2 is the phi at which that flow has \
-                      depth beta = 2 (the text's lower curve); phi_exist is the smallest phi with any base.",
+                      depth beta = 2 (the text's lower curve); phi_exist is the smallest phi with any base, \
+                      a fold of the branch of bases found by continuation.",
             compute: fig4_6,
             check: check_fig4_6,
         },
@@ -82,7 +88,8 @@ pub(super) fn figures() -> Vec<Figure> {
             caption: "Figure 4.8: The variation of mass hold-up m_t, mass flow rate m_dot, depth beta, average \
                       mean velocity u_bar, and average solid fraction nu_bar as functions of the granular \
                       temperature w at the top when phi = 13.5 deg, alpha = 0, theta = pi/6, sigma/d = 1, and \
-                      e = e_w = .9. Ours: u_bar = m_dot/m_t, nu_bar = m_t/beta.",
+                      e = e_w = .9. Ours: u_bar = m_dot/m_t, nu_bar = m_t/beta; the folds of m_t(w_top) from continuation \
+                      are listed in the parameters.",
             compute: fig4_8,
             check: check_fig4_8,
         },
@@ -92,7 +99,8 @@ pub(super) fn figures() -> Vec<Figure> {
             caption: "Figure 4.9: The profiles of mean velocity u, granular temperature w, and solid fraction nu \
                       for mass hold-up m_t = 6.6, when alpha = 0, phi = 13.5 deg, theta = pi/6, sigma/d = 1, and \
                       e = e_w = .9. Ours: the three flows #1-#3 in order of free-surface temperature; above a \
-                      column's free surface its free-surface state is continued.",
+                      column's free surface its free-surface state is continued; the three flows are also found \
+                      as the crossings of the continuation branch with m_t = 6.6.",
             compute: fig4_9,
             check: check_fig4_9,
         },
@@ -232,6 +240,16 @@ fn profile_rows(
     Ok(rows)
 }
 
+/// A line plot of the columns `ys` (index, legend) against column 0.
+fn line_plot(ys: &[(usize, &str)], x_label: &str, y_label: &str) -> Option<PlotSpec> {
+    Some(PlotSpec {
+        x: 0,
+        ys: ys.iter().map(|&(i, l)| (i, l.to_string())).collect(),
+        x_label: x_label.into(),
+        y_label: y_label.into(),
+    })
+}
+
 fn scalars_param(name: &'static str, s: &Scalars) -> (&'static str, String) {
     (
         name,
@@ -275,17 +293,16 @@ fn fig4_2() -> Result<Table, FigureError> {
         rows: profile_rows(id, &refs, 40.0, 81, &[1, 0])?,
         significant_digits: DIGITS,
         zero_floor: 1e-12,
-        plot: Some(PlotSpec {
-            x: 0,
-            ys: vec![
-                (1, "w, m_t = 2.5".into()),
-                (2, "w, m_t = 5".into()),
-                (3, "w, m_t = 10".into()),
-                (4, "w, m_t = 20".into()),
+        plot: line_plot(
+            &[
+                (1, "w, m_t = 2.5"),
+                (2, "w, m_t = 5"),
+                (3, "w, m_t = 10"),
+                (4, "w, m_t = 20"),
             ],
-            x_label: "Y".into(),
-            y_label: "w".into(),
-        }),
+            "Y",
+            "w",
+        ),
     })
 }
 
@@ -384,17 +401,16 @@ fn fig4_3() -> Result<Table, FigureError> {
         rows,
         significant_digits: DIGITS,
         zero_floor: 1e-12,
-        plot: Some(PlotSpec {
-            x: 0,
-            ys: vec![
-                (1, "w, V_n^2 = 0".into()),
-                (2, "w, V_n^2 = 1".into()),
-                (3, "w, V_n^2 = 2".into()),
-                (4, "w, V_n^2 = 3".into()),
+        plot: line_plot(
+            &[
+                (1, "w, V_n^2 = 0"),
+                (2, "w, V_n^2 = 1"),
+                (3, "w, V_n^2 = 2"),
+                (4, "w, V_n^2 = 3"),
             ],
-            x_label: "Y".into(),
-            y_label: "w".into(),
-        }),
+            "Y",
+            "w",
+        ),
     })
 }
 
@@ -493,18 +509,17 @@ fn fig4_4() -> Result<Table, FigureError> {
         rows,
         significant_digits: DIGITS,
         zero_floor: 1e-300,
-        plot: Some(PlotSpec {
-            x: 0,
-            ys: vec![
-                (1, "V_n^2 = 0".into()),
-                (2, "V_n^2 = 1".into()),
-                (3, "V_n^2 = 3/2".into()),
-                (4, "V_n^2 = 2".into()),
-                (5, "V_n^2 = 3".into()),
+        plot: line_plot(
+            &[
+                (1, "V_n^2 = 0"),
+                (2, "V_n^2 = 1"),
+                (3, "V_n^2 = 3/2"),
+                (4, "V_n^2 = 2"),
+                (5, "V_n^2 = 3"),
             ],
-            x_label: "bumpiness theta (rad)".into(),
-            y_label: "w at the top".into(),
-        }),
+            "bumpiness theta (rad)",
+            "w at the top",
+        ),
     })
 }
 
@@ -592,12 +607,7 @@ fn fig4_5() -> Result<Table, FigureError> {
         significant_digits: DIGITS,
         // b_12 = 0 exactly at the ends gives an exact zero; 1e-12 is far below the interior values (~0.1).
         zero_floor: 1e-12,
-        plot: Some(PlotSpec {
-            x: 0,
-            ys: vec![(1, "u / cos zeta".into())],
-            x_label: "V_n^2".into(),
-            y_label: "u / cos zeta".into(),
-        }),
+        plot: line_plot(&[(1, "u / cos zeta")], "V_n^2", "u / cos zeta"),
     })
 }
 
@@ -668,8 +678,8 @@ const M_MIN: f64 = 1e-3;
 /// The cold flow at φ: the shallowest base of the prescribed-w_top procedure with hold-up at
 /// least [`M_MIN`], or None.
 /// With `check`, its energy balance and hold-up are verified (done for the flows the table
-/// reports; the near-surface bases of hold-up ~1e-4 met while bisecting the lower existence
-/// edge balance only to ~1e-4 relative, and only their existence is used).
+/// reports; near-surface bases of hold-up ~1e-4 balance only to ~1e-4 relative, and only
+/// their existence is used).
 fn cold_flow(
     id: &'static str,
     theta: f64,
@@ -677,10 +687,7 @@ fn cold_flow(
     phi: f64,
     check: bool,
 ) -> Result<Option<Scalars>, FigureError> {
-    let mut scene = Scene::simple(e, e, theta, StatisticalVibration::default(), phi, 1.0);
-    scene.flow.m_t = None;
-    scene.flow.w_top = Some(W_COLD);
-    let model = Model::new(&scene).map_err(err(id))?;
+    let model = Model::new(&cold_scene(theta, e, phi)).map_err(err(id))?;
     match model.solve() {
         Ok(f) => match f.solutions.iter().find(|s| s.scalars.m_t >= M_MIN) {
             Some(sol) => {
@@ -696,8 +703,39 @@ fn cold_flow(
     }
 }
 
-/// The limits of the steady range at (θ, e): (φ_exist, φ_β2, φ_max).
-fn phi_limits(id: &'static str, theta: f64, e: f64) -> Result<[f64; 3], FigureError> {
+/// Inclination offset (degrees) at which the fold φ_exist is confirmed by the §4.5 procedure
+/// itself: no base at φ_exist − δ, two at φ_exist + δ (their hold-ups then differ by a factor
+/// ~2, which the column scan resolves).
+const EDGE_PROBE: f64 = 1e-3;
+
+/// The scene of the cold flows at (θ, e, φ).
+fn cold_scene(theta: f64, e: f64, phi: f64) -> Scene {
+    let mut scene = Scene::simple(e, e, theta, StatisticalVibration::default(), phi, 1.0);
+    scene.flow.m_t = None;
+    scene.flow.w_top = Some(W_COLD);
+    scene
+}
+
+/// Number of bases of the §4.5 procedure at free-surface temperature [`W_COLD`] (every base,
+/// whatever its hold-up).
+fn base_count(id: &'static str, theta: f64, e: f64, phi: f64) -> Result<usize, FigureError> {
+    match Model::new(&cold_scene(theta, e, phi)).map_err(err(id))?.solve() {
+        Ok(f) => Ok(f.solutions.len()),
+        Err(InclineError::NoBase { .. }) => Ok(0),
+        Err(e) => Err(FigureError::compute(id, e)),
+    }
+}
+
+/// The limits of the steady range at (θ, e): φ_exist, φ_β2, φ_max (degrees) and the hold-up
+/// of the base at φ_exist.
+///
+/// φ_exist is a fold of the branch of cold bases in (ln m, φ): the dense base and a base
+/// inside the free-surface layer merge there and no base exists below. It is found by
+/// pseudo-arclength continuation from the first scan point with a cold flow toward smaller φ
+/// ([`existence_edge`]), then confirmed by the §4.5 procedure at φ_exist ± [`EDGE_PROBE`].
+/// φ_max is not a fold (the base depth diverges as φ → φ_max; docs/parts/continuation.md), so
+/// it stays a bisection of the existence of a cold flow; φ_β2 is Brent on β(φ) − 2.
+fn phi_limits(id: &'static str, theta: f64, e: f64) -> Result<[f64; 4], FigureError> {
     let mut scan: Vec<(f64, Option<Scalars>)> = Vec::new();
     let mut phi = PHI_SCAN_STEP;
     // Scan up to the first φ without a base after one with a base (bounded by 45°).
@@ -730,12 +768,49 @@ fn phi_limits(id: &'static str, theta: f64, e: f64) -> Result<[f64; 3], FigureEr
             format!("the steady range at theta = {theta}, e = {e} has a gap"),
         ));
     }
+    // Lower edge: the fold of the branch of bases, followed from the first cold flow.
+    let (phi0, m0) = match &scan[first] {
+        (p, Some(s)) => (*p, s.m_t),
+        _ => return Err(fail(id, "no cold flow at the first scan point".into())),
+    };
+    let (fold, _) = existence_edge(
+        &cold_scene(theta, e, phi0),
+        W_COLD,
+        (m0, phi0),
+        &PhiBranchConfig::default(),
+    )
+    .map_err(|er| {
+        fail(
+            id,
+            format!("lower existence edge at theta = {theta}, e = {e}: {er}"),
+        )
+    })?;
+    let exist_min = fold.phi_deg;
+    let lo_out = if first == 0 { 0.0 } else { scan[first - 1].0 };
+    if !(fold.kind == FoldKind::Minimum && exist_min > lo_out && exist_min < phi0) {
+        return Err(fail(
+            id,
+            format!(
+                "lower edge {fold:?} is not a minimum of phi between the scan points {lo_out} and {phi0}"
+            ),
+        ));
+    }
+    let below = base_count(id, theta, e, exist_min - EDGE_PROBE)?;
+    let above = base_count(id, theta, e, exist_min + EDGE_PROBE)?;
+    if !(below == 0 && above >= 2) {
+        return Err(fail(
+            id,
+            format!(
+                "fold at phi = {exist_min}: {below} bases {EDGE_PROBE} deg below (want 0), {above} above (want >= 2)"
+            ),
+        ));
+    }
     let cfg = RootConfig {
         x_tol: PHI_TOL,
         f_tol: 0.0,
         max_iterations: 100,
     };
-    // Existence edges: a bracketed root of the indicator ±1 (bisection to PHI_TOL).
+    // Upper edge: a bracketed root of the existence indicator ±1 (bisection to PHI_TOL).
     let mut indicator = |p: f64| -> Result<f64, FigureError> {
         Ok(if cold_flow(id, theta, e, p, false)?.is_some() {
             1.0
@@ -743,10 +818,6 @@ fn phi_limits(id: &'static str, theta: f64, e: f64) -> Result<[f64; 3], FigureEr
             -1.0
         })
     };
-    let lo_out = if first == 0 { 1e-3 } else { scan[first - 1].0 };
-    let exist_min = find_root(&mut indicator, lo_out, scan[first].0, &cfg)
-        .map_err(|e| fail(id, format!("lower existence edge: {e}")))?
-        .x;
     let phi_max = find_root(&mut indicator, scan[last].0, scan[last + 1].0, &cfg)
         .map_err(|e| fail(id, format!("upper existence edge: {e}")))?
         .x;
@@ -781,7 +852,7 @@ fn phi_limits(id: &'static str, theta: f64, e: f64) -> Result<[f64; 3], FigureEr
     // The flows the table reports satisfy the energy balance and hold-up.
     cold_flow(id, theta, e, beta2, true)?;
     cold_flow(id, theta, e, scan[last].0, true)?;
-    Ok([exist_min, beta2, phi_max])
+    Ok([exist_min, beta2, phi_max, fold.m])
 }
 
 fn limits_table(
@@ -797,28 +868,34 @@ fn limits_table(
     for &x in xs {
         let (theta, e) = at(x);
         let l = phi_limits(id, theta, e)?;
-        rows.push(vec![x, l[0], l[1], l[2]]);
+        rows.push(vec![x, l[0], l[1], l[2], l[3]]);
     }
     Ok(Table {
         id,
         title,
         equations: "(4.8), (4.9) with +chi^2, (4.12), (4.19)-(4.22) corrected at alpha = 0; free-surface w prescribed",
         parameters: params,
-        columns: vec![xname, "phi_exist_deg", "phi_beta2_deg", "phi_max_deg"],
+        columns: vec![
+            xname,
+            "phi_exist_deg",
+            "phi_beta2_deg",
+            "phi_max_deg",
+            "m_at_phi_exist",
+        ],
         rows,
-        // Edges refined to PHI_TOL = 1e-5 deg (~1e-6 relative): 6 digits.
+        // φ_exist is a fold (quadratic in the arclength: converged far below 1e-6 relative);
+        // φ_max is bisected to PHI_TOL = 1e-5 deg (~1e-6 relative): 6 digits.
         significant_digits: DIGITS,
         zero_floor: 1e-300,
-        plot: Some(PlotSpec {
-            x: 0,
-            ys: vec![
-                (2, "phi at beta = 2 (lower curve)".into()),
-                (3, "phi_max (upper curve)".into()),
-                (1, "smallest phi with a base".into()),
+        plot: line_plot(
+            &[
+                (2, "phi at beta = 2 (lower curve)"),
+                (3, "phi_max (upper curve)"),
+                (1, "smallest phi with a base (fold)"),
             ],
-            x_label: x_label.into(),
-            y_label: "phi (deg)".into(),
-        }),
+            x_label,
+            "phi (deg)",
+        ),
     })
 }
 
@@ -828,9 +905,23 @@ fn limit_params(extra: (&'static str, String)) -> Vec<(&'static str, String)> {
         extra,
         ("w_top of the cold flows", W_COLD.to_string()),
         ("bracketing scan in phi (deg)", PHI_SCAN_STEP.to_string()),
-        ("edge tolerance (deg)", PHI_TOL.to_string()),
+        (
+            "phi_exist",
+            format!(
+                "fold of the branch of bases in (ln m, phi) (incline::branch::existence_edge), confirmed by 0 bases at -{EDGE_PROBE} deg and 2 at +{EDGE_PROBE} deg"
+            ),
+        ),
+        (
+            "phi_max",
+            format!(
+                "bisection of the existence of a cold flow to {PHI_TOL} deg (an asymptote: the base depth diverges, not a fold)"
+            ),
+        ),
         ("m_max searched", "100".into()),
-        ("smallest hold-up counted as a flow", M_MIN.to_string()),
+        (
+            "smallest hold-up counted as a flow in the scan",
+            M_MIN.to_string(),
+        ),
     ]
 }
 
@@ -958,8 +1049,46 @@ fn incline_scene(m_t: Option<f64>, w_top: Option<f64>) -> Scene {
     s
 }
 
+/// Box in w_top of the continuation for Figs 4.8, 4.9: below 1e-3 m_t(w_top) is on its
+/// plateau near 7.07, above 5 it is below 1.41, so every crossing of m_t = 6.6 lies inside
+/// (and Fig 4.9 checks that the crossings are exactly `Model::solve`'s over [1e-6, 20]).
+const BRANCH_W: (f64, f64) = (1e-3, 5.0);
+
+/// The branch of steady flows of the Figs 4.8/4.9 scene, traced once per process.
+static INCLINE_BRANCH: OnceLock<Result<HoldupBranch, String>> = OnceLock::new();
+
+/// The branch in (ln w_top, m_t) of the Figs 4.8/4.9 scene over [`BRANCH_W`], from the flow at
+/// w_top = 0.01, complete (it leaves the box at both ends).
+fn incline_branch(id: &'static str, model: &Model) -> Result<&'static HoldupBranch, FigureError> {
+    let b = INCLINE_BRANCH.get_or_init(|| {
+        let cfg = HoldupBranchConfig {
+            w_range: BRANCH_W,
+            w_start: 0.01,
+            ..HoldupBranchConfig::for_model(model)
+        };
+        trace_holdup_branch(model, &cfg)
+            .and_then(|b| b.complete().map(|()| b))
+            .map_err(|e| e.to_string())
+    });
+    b.as_ref().map_err(|msg| fail(id, format!("continuation: {msg}")))
+}
+
 fn fig4_8() -> Result<Table, FigureError> {
     let id = "fig4_8";
+    let branch = incline_branch(
+        id,
+        &Model::new(&incline_scene(Some(MT_49), None)).map_err(err(id))?,
+    )?;
+    let kinds: Vec<FoldKind> = branch.folds.iter().map(|f| f.kind).collect();
+    if kinds != [FoldKind::Minimum, FoldKind::Maximum] {
+        return Err(fail(
+            id,
+            format!(
+                "continuation folds {:?}: expected a minimum, then a maximum of m_t",
+                branch.folds
+            ),
+        ));
+    }
     let mut rows = Vec::new();
     for i in 1..=FIG48_N {
         let w = i as f64 / FIG48_N as f64;
@@ -989,17 +1118,37 @@ fn fig4_8() -> Result<Table, FigureError> {
                 "procedure",
                 "free-surface w prescribed, base where (4.22) holds (section 4.5)".into(),
             ),
+            (
+                "continuation",
+                format!(
+                    "pseudo-arclength in (ln w_top, m_t) on the hold-up residual (incline::branch), w_top in [{}, {}]",
+                    BRANCH_W.0, BRANCH_W.1
+                ),
+            ),
+            (
+                "fold 1",
+                format!(
+                    "m_t {:.7e}, w_top {:.6e}, a minimum of m_t",
+                    branch.folds[0].m_t, branch.folds[0].w_top
+                ),
+            ),
+            (
+                "fold 2",
+                format!(
+                    "m_t {:.7e}, w_top {:.6e}, a maximum of m_t",
+                    branch.folds[1].m_t, branch.folds[1].w_top
+                ),
+            ),
         ],
         columns: vec!["w_top", "m_t", "m_dot", "beta", "u_bar", "nu_bar"],
         rows,
         significant_digits: DIGITS,
         zero_floor: 1e-300,
-        plot: Some(PlotSpec {
-            x: 0,
-            ys: vec![(1, "m_t".into()), (3, "beta".into()), (4, "u_bar".into())],
-            x_label: "w at the top".into(),
-            y_label: "m_t, beta, u_bar".into(),
-        }),
+        plot: line_plot(
+            &[(1, "m_t"), (3, "beta"), (4, "u_bar")],
+            "w at the top",
+            "m_t, beta, u_bar",
+        ),
     })
 }
 
@@ -1034,6 +1183,31 @@ fn check_fig4_8(t: &Table) -> Result<(), FigureError> {
             id,
             format!("m_t(w_top) has {} folds, at {turns:?}", turns.len()),
         ));
+    }
+    // The continuation's folds are the grid's turns refined: within one grid step of the
+    // turning sample, and beyond it in m_t by at most |m''|Δw²/8 (a parabola through the
+    // turn, m'' from the second difference there), times 2 for the variation of m''.
+    for (k, key) in ["fold 1", "fold 2"].iter().enumerate() {
+        let get =
+            |n: &str| param_value(t, key, n).ok_or_else(|| fail(id, format!("parameter {key} {n} missing")));
+        let (mf, wf) = (get("m_t")?, get("w_top")?);
+        let i = (1..m.len() - 1)
+            .filter(|&i| (m[i] - m[i - 1]) * (m[i + 1] - m[i]) < 0.0)
+            .nth(k)
+            .ok_or_else(|| fail(id, "grid turn missing".into()))?;
+        let bound = 2.0 * (m[i - 1] - 2.0 * m[i] + m[i + 1]).abs() / 8.0;
+        let dw = w[i + 1] - w[i];
+        // Fold 1 is a minimum (the grid lies above it), fold 2 a maximum.
+        let beyond = if k == 0 { m[i] - mf } else { mf - m[i] };
+        if !((wf - w[i]).abs() <= dw && (0.0..=bound).contains(&beyond)) {
+            return Err(fail(
+                id,
+                format!(
+                    "{key} (m_t {mf}, w_top {wf}) is not the refined grid turn (m_t {}, w_top {}; bound {bound:e})",
+                    m[i], w[i]
+                ),
+            ));
+        }
     }
     let crossings = m
         .windows(2)
@@ -1076,6 +1250,45 @@ fn fig4_9() -> Result<Table, FigureError> {
             ),
         ));
     }
+    // The independent route: the crossings of the continuation's branch with m = 6.6, each
+    // refined by Brent at that m_t. Both are Brent roots (to x_tol) of the same deterministic
+    // residual, so each lies within x_tol·max(1, w) + 2ε|w| of the one sign change: they
+    // agree to twice that, 4·x_tol·max(1, w) with margin.
+    let branch = incline_branch(id, &model)?;
+    let on_branch: Vec<BranchFlow> = branch
+        .flows_at(&model, MT_49)
+        .map_err(|e| fail(id, format!("continuation: {e}")))?;
+    let x_tol = model.solver_record().root.x_tol;
+    let agree = on_branch.len() == flows.solutions.len()
+        && on_branch
+            .iter()
+            .zip(&flows.solutions)
+            .all(|(b, s)| (b.w_top - s.scalars.w_top).abs() <= 4.0 * x_tol * s.scalars.w_top.max(1.0));
+    if !agree {
+        return Err(fail(
+            id,
+            format!(
+                "continuation flows at m_t = 6.6 {:?} differ from Model::solve's {:?}",
+                on_branch.iter().map(|b| b.w_top).collect::<Vec<_>>(),
+                flows
+                    .solutions
+                    .iter()
+                    .map(|s| s.scalars.w_top)
+                    .collect::<Vec<_>>()
+            ),
+        ));
+    }
+    for (k, b) in on_branch.iter().enumerate() {
+        params.push((
+            ["branch #1", "branch #2", "branch #3"][k],
+            format!(
+                "w_top {:.6e}, the crossing of the continuation branch with m_t = 6.6 (equals #{} to 4 x_tol = {:e})",
+                b.w_top,
+                k + 1,
+                4.0 * x_tol
+            ),
+        ));
+    }
     let refs: Vec<&Solution> = flows.solutions.iter().collect();
     Ok(Table {
         id,
@@ -1088,12 +1301,7 @@ fn fig4_9() -> Result<Table, FigureError> {
         rows: profile_rows(id, &refs, 30.0, 61, &[2, 1, 0])?,
         significant_digits: DIGITS,
         zero_floor: 1e-12,
-        plot: Some(PlotSpec {
-            x: 0,
-            ys: vec![(1, "u, #1".into()), (2, "u, #2".into()), (3, "u, #3".into())],
-            x_label: "Y".into(),
-            y_label: "u".into(),
-        }),
+        plot: line_plot(&[(1, "u, #1"), (2, "u, #2"), (3, "u, #3")], "Y", "u"),
     })
 }
 
@@ -1149,6 +1357,15 @@ fn check_fig4_9(t: &Table) -> Result<(), FigureError> {
                 id,
                 format!("#{}: prescribing w_top gives m_t = {best}", k + 1),
             ));
+        }
+    }
+    // The continuation's flows (read back at 6 digits) are the same three.
+    for (k, vals) in v.iter().enumerate() {
+        let key = ["branch #1", "branch #2", "branch #3"][k];
+        let wb = get(key, "w_top")?;
+        // Both printed with 6 significant digits from values equal to 4e-12: equal to 1e-6.
+        if !((wb - vals[0]).abs() <= 1e-6 * vals[0]) {
+            return Err(fail(id, format!("{key}: w_top {wb}, Model::solve {}", vals[0])));
         }
     }
     let nu1 = t.values("nu_1");

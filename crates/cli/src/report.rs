@@ -45,6 +45,13 @@ pub struct Settings {
     pub scan_points: usize,
     /// Log-spaced scan.
     pub scan_log: bool,
+    /// First-pass stride of the adaptive scan.
+    pub scan_stride: usize,
+    /// Relative (and absolute) tolerance of the scan shots (Dormand–Prince; `None`: the
+    /// solver's own settings).
+    pub scan_rtol: Option<f64>,
+    /// Largest |relative residual| of the global energy balance of a returned solution.
+    pub energy_tolerance: f64,
     /// ν at the free surface (§4.3).
     pub nu_top: f64,
     /// Mass fraction below the depth β (§4.3).
@@ -93,6 +100,12 @@ impl Settings {
             w_top_range: [r.w_range.0, r.w_range.1],
             scan_points: r.scan_points,
             scan_log: r.scan_log,
+            scan_stride: r.scan_stride,
+            scan_rtol: match r.scan_ode.method {
+                Method::DormandPrince { rtol, .. } if r.scan_ode != r.ode => Some(rtol),
+                _ => None,
+            },
+            energy_tolerance: r.energy_tolerance,
             nu_top: r.nu_top,
             mass_fraction: r.mass_fraction,
         }
@@ -105,14 +118,19 @@ impl Settings {
             (_, _, Some(h)) => format!("RK4, step = {h}"),
             _ => self.method.to_string(),
         };
+        let scan_tol = self
+            .scan_rtol
+            .map_or(String::new(), |t| format!(" at rtol {t:e}"));
         format!(
-            "preset {}; {method}; Brent x_tol = {:e}; w_top scanned in [{}, {}] on {} {} points",
+            "preset {}; {method}; root x_tol = {:e}; w_top scanned in [{}, {}] on {} {} points (every {} first){scan_tol}; energy balance to {:e}",
             self.preset,
             self.root_x_tol,
             self.w_top_range[0],
             self.w_top_range[1],
             self.scan_points,
-            if self.scan_log { "log-spaced" } else { "uniform" }
+            if self.scan_log { "log-spaced" } else { "uniform" },
+            self.scan_stride,
+            self.energy_tolerance
         )
     }
 }

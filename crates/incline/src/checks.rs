@@ -104,19 +104,45 @@ fn column_quadrature(
     Ok(total)
 }
 
+/// The base supply F − D + M₁v from the rates, the rates, P(0) and the closure at the base.
+fn base_supply(
+    model: &Model,
+    sol: &Solution,
+) -> Result<(f64, Rates, f64, kinetic::Coefficients), InclineError> {
+    let base = &sol.base;
+    let (flow, co) = model.base_flow(base)?;
+    let p0 = co.pressure(base.w)?;
+    let lambda = model.boundary().lambda_from_pressure(base.nu, base.w, p0)?;
+    let rates = model.boundary().rates(&flow, lambda)?;
+    Ok((rates.f - rates.d + rates.m[0] * base.slip, rates, p0, co))
+}
+
+/// The relative residual of the global energy balance alone (module docs),
+/// (F − D + M₁v + ∫Su' dY − ∫Γ dY)/scale with the integrals the ODE carries: the cheap test
+/// [`Model::solve`] applies to every solution it returns (see `solver.energy_tolerance`).
+///
+/// # Errors
+/// Closure or boundary errors at the base state.
+pub fn energy_residual(model: &Model, sol: &Solution) -> Result<f64, InclineError> {
+    let (supply, ..) = base_supply(model, sol)?;
+    let yb = sol.base.y;
+    let scale = supply
+        .abs()
+        .max(yb[7].abs())
+        .max(yb[6].abs())
+        .max(f64::MIN_POSITIVE);
+    Ok((supply + yb[7] - yb[6]) / scale)
+}
+
 /// The global energy balance of a solution (module docs).
 ///
 /// # Errors
 /// Closure or boundary errors at the base state.
 pub fn energy_balance(model: &Model, sol: &Solution) -> Result<EnergyBalance, InclineError> {
     let base = &sol.base;
-    let (flow, co) = model.base_flow(base)?;
-    let p0 = co.pressure(base.w)?;
-    let lambda = model.boundary().lambda_from_pressure(base.nu, base.w, p0)?;
-    let rates = model.boundary().rates(&flow, lambda)?;
+    let (base_supply, rates, p0, co) = base_supply(model, sol)?;
     let (sin_phi, _, tan_phi) = model.trig();
     let s0 = tan_phi * p0;
-    let base_supply = rates.f - rates.d + rates.m[0] * base.slip;
     let base_flux = -co.energy_flux(base.w, base.w * base.h)?;
     let yb = base.y;
     let gravity_work = yb[7];

@@ -118,6 +118,14 @@ pub enum InclineError {
     /// An invalid solver setting.
     #[error(transparent)]
     SolverConfig(#[from] SolveError<Infallible>),
+    /// The root found near a guess (`Model::solve_near`) failed a check.
+    #[error("the steady flow found near w_top = {w_top} was rejected: {reason}")]
+    Rejected {
+        /// The guess.
+        w_top: f64,
+        /// Why.
+        reason: String,
+    },
     /// An integration or root-finding failure; the inner error carries the system's error.
     #[error("solver: {0}")]
     Solver(#[source] Box<SolveError<InclineError>>),

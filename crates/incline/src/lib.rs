@@ -27,6 +27,7 @@
 //! # Ok::<(), incline::InclineError>(())
 //! ```
 
+pub mod branch;
 pub mod checks;
 mod error;
 pub mod model;
@@ -125,15 +126,25 @@ impl Model {
             Method::Rk4 { step, max_steps } => format!("RK4, step = {step}, max_steps = {max_steps}"),
         };
         let _ = writeln!(out, "solver: preset {:?}; {method}", r.preset);
+        let scan_tol = match r.scan_ode.method {
+            Method::DormandPrince { rtol, .. } if r.scan_ode != r.ode => {
+                format!("scan shots at rtol = atol = {rtol:e}")
+            }
+            _ => "scan shots at the solver's settings".to_string(),
+        };
         let _ = writeln!(
             out,
-            "roots: Brent, x_tol = {:e}, max_iterations = {}; scan w_top in [{}, {}] on {} {} points",
-            r.root.x_tol,
-            r.root.max_iterations,
+            "scan: w_top in [{}, {}], {} {} points, every {} first, halved where a root may hide; {scan_tol}",
             r.w_range.0,
             r.w_range.1,
             r.scan_points,
-            if r.scan_log { "log-spaced" } else { "uniform" }
+            if r.scan_log { "log-spaced" } else { "uniform" },
+            r.scan_stride
+        );
+        let _ = writeln!(
+            out,
+            "roots: Brent at scan tolerance, then secant polish (Brent fallback, x_tol = {:e}, max_iterations = {}) at the solver's; solutions kept if |energy balance residual| <= {:e}",
+            r.root.x_tol, r.root.max_iterations, r.energy_tolerance
         );
         let _ = writeln!(out, "xi-quadrature preset: {:?}", r.xi_preset);
         out

@@ -37,8 +37,8 @@
 
 use boundary::FlowState;
 use boundary::bumpy::BumpyBoundary;
-use kinetic::{Coefficients, JenkinsRichman, Restitution};
-use solve::ode::{Method, OdeConfig, OdeSystem, Trajectory, integrate};
+use kinetic::{Coefficients, ColumnSlopes, JenkinsRichman, Restitution};
+use solve::ode::{Method, OdeConfig, OdeSystem, Trajectory, integrate, integrate_to_end};
 use solve::root::RootConfig;
 
 use crate::InclineError;
@@ -69,6 +69,12 @@ pub struct SolverRecord {
     pub scan_points: usize,
     /// Log-spaced scan.
     pub scan_log: bool,
+    /// First-pass stride of the adaptive scan (1: every point).
+    pub scan_stride: usize,
+    /// The ODE settings of the scan shots (brackets are refined with `ode`).
+    pub scan_ode: OdeConfig,
+    /// Largest |relative residual| of the global energy balance of a returned solution.
+    pub energy_tolerance: f64,
     /// ν at the free surface.
     pub nu_top: f64,
     /// Mass fraction defining β.
@@ -181,20 +187,43 @@ impl Model {
             (
                 _,
                 Method::DormandPrince {
-                    rtol,
-                    atol,
-                    initial_step,
-                    ..
+                    rtol, initial_step, ..
                 },
-            ) => Method::DormandPrince {
-                rtol: s.rtol.unwrap_or(rtol),
-                atol: s.atol.unwrap_or(atol),
-                initial_step,
-                max_steps,
-            },
+            ) => {
+                let rtol = s.rtol.unwrap_or(rtol);
+                Method::DormandPrince {
+                    rtol,
+                    // The state holds O(1) logits and logarithms and integrals that start at 0
+                    // and grow to O(1) or more: an absolute tolerance equal to rtol controls
+                    // them relative to their eventual size, not to their tiny values near the
+                    // free surface (1.7x fewer steps at the same accuracy of β, ṁ, w_top:
+                    // docs/performance.md).
+                    atol: s.atol.unwrap_or(rtol),
+                    initial_step,
+                    max_steps,
+                }
+            }
             (_, m) => m,
         };
         ode.validate()?;
+        let scan_ode = match ode.method {
+            Method::DormandPrince {
+                rtol,
+                atol,
+                initial_step,
+                max_steps,
+            } => OdeConfig {
+                method: Method::DormandPrince {
+                    rtol: rtol.max(s.scan_rtol),
+                    atol: atol.max(s.scan_rtol),
+                    initial_step,
+                    max_steps,
+                },
+            },
+            // RK4 (the dissertation's method) scans with its own step.
+            Method::Rk4 { .. } => ode,
+        };
+        scan_ode.validate()?;
         let mut root = RootConfig::preset(preset.solve());
         if let Some(t) = s.root_x_tol {
             root.x_tol = t;
@@ -220,6 +249,9 @@ impl Model {
                 w_range: (s.w_top_min, s.w_top_max),
                 scan_points: s.scan_points,
                 scan_log: s.scan_log,
+                scan_stride: s.scan_stride,
+                scan_ode,
+                energy_tolerance: s.energy_tolerance,
                 nu_top: scene.flow.nu_top,
                 mass_fraction: scene.flow.mass_fraction,
             },
@@ -289,9 +321,12 @@ impl Model {
     /// ν from the logit state x = ln(ν/(ν_m − ν)), and ν_m − ν.
     #[inline]
     pub(crate) fn nu_of(&self, x: f64) -> (f64, f64) {
-        let nu = self.nu_m / (1.0 + (-x).exp());
-        let gap = self.nu_m / (1.0 + x.exp());
-        (nu, gap)
+        // One exponential, of −|x| (never overflows): ν_m/(1 + e^{−x}) and ν_m e^{−x}/(1 + e^{−x})
+        // for x ≥ 0, the mirror for x < 0; both to full relative accuracy.
+        let e = (-x.abs()).exp();
+        let big = self.nu_m / (1.0 + e);
+        let small = big * e;
+        if x >= 0.0 { (big, small) } else { (small, big) }
     }
 
     /// The initial state at the free surface: ν = ν_top, w = w_top, H = 0, integrals 0.
@@ -316,6 +351,44 @@ impl Model {
     /// # Errors
     /// Closure and solver errors.
     pub fn shoot_to_mass(&self, w_top: f64, mass: f64) -> Result<Shot, InclineError> {
+        self.shoot_to_mass_with(w_top, mass, &self.record.ode)
+    }
+
+    /// [`Self::shoot_to_mass`] with the given ODE settings.
+    pub(crate) fn shoot_to_mass_with(
+        &self,
+        w_top: f64,
+        mass: f64,
+        ode: &OdeConfig,
+    ) -> Result<Shot, InclineError> {
+        let col = Column {
+            model: self,
+            target_mass: mass,
+        };
+        let (trajectory, stop) = self.shoot_system(&col, self.top_state(w_top), w_top, mass, ode, true)?;
+        Ok(Shot {
+            w_top,
+            trajectory,
+            stop,
+            nu_m: self.nu_m,
+        })
+    }
+
+    /// Integrates `system` (the full column or its core) from the free surface toward
+    /// hold-up `mass`; the event and the stop reasons of [`Self::shoot_to_mass`]. Without
+    /// `store`, only the end point is kept.
+    fn shoot_system<const K: usize, S: OdeSystem<K>>(
+        &self,
+        system: &S,
+        y0: [f64; K],
+        w_top: f64,
+        mass: f64,
+        ode: &OdeConfig,
+        store: bool,
+    ) -> Result<(Trajectory<K>, StopReason), InclineError>
+    where
+        InclineError: From<solve::SolveError<S::Error>>,
+    {
         if !(w_top.is_finite() && w_top > 0.0) {
             return Err(InclineError::OutOfRange {
                 key: "w_top",
@@ -323,22 +396,15 @@ impl Model {
                 range: "(0, inf)",
             });
         }
-        let col = Column {
-            model: self,
-            target_mass: mass,
-        };
         let nu_low = DILUTION_FACTOR * self.record.nu_top;
         let x_low = (nu_low / (self.nu_m - nu_low)).ln();
-        let event = |_z: f64, y: &[f64; N_STATE]| (mass - y[3]).min(X_GUARD - y[0]).min(y[0] - x_low);
+        let event = |_z: f64, y: &[f64; K]| (mass - y[3]).min(X_GUARD - y[0]).min(y[0] - x_low);
         let z_max = self.max_depth(w_top, mass);
-        let trajectory = integrate(
-            &col,
-            0.0,
-            self.top_state(w_top),
-            z_max,
-            &self.record.ode,
-            Some(&event),
-        )?;
+        let trajectory = if store {
+            integrate(system, 0.0, y0, z_max, ode, Some(&event))?
+        } else {
+            integrate_to_end(system, 0.0, y0, z_max, ode, Some(&event))?
+        };
         let stop = match trajectory.event {
             Some((_, y)) => {
                 let (a, b, c) = (mass - y[3], X_GUARD - y[0], y[0] - x_low);
@@ -352,12 +418,78 @@ impl Model {
             }
             None => StopReason::DepthLimit,
         };
-        Ok(Shot {
-            w_top,
-            trajectory,
-            stop,
-            nu_m: self.nu_m,
-        })
+        Ok((trajectory, stop))
+    }
+
+    /// The shooting residual r(w_top) of [`Self::residual_for_holdup`] alone, from the core
+    /// of the column ODE (ν, w, H and the hold-up; module docs): the quadratures of the
+    /// velocity and the checks do not feed back and are not error-controlled, so the core
+    /// takes exactly the same steps and gives exactly the same residual at a fraction of the
+    /// cost. This is what the scan and the root finder evaluate.
+    ///
+    /// # Errors
+    /// As [`Self::residual_for_holdup`].
+    pub fn holdup_residual(&self, w_top: f64, m_t: f64) -> Result<f64, InclineError> {
+        self.holdup_residual_with(w_top, m_t, &self.record.ode)
+    }
+
+    /// [`Self::holdup_residual`] with the given ODE settings.
+    pub(crate) fn holdup_residual_with(
+        &self,
+        w_top: f64,
+        m_t: f64,
+        ode: &OdeConfig,
+    ) -> Result<f64, InclineError> {
+        let core = Core {
+            model: self,
+            target_mass: m_t,
+        };
+        let full = self.top_state(w_top);
+        let y0 = [full[0], full[1], full[2], full[3]];
+        let (traj, stop) = self.shoot_system(&core, y0, w_top, m_t, ode, false)?;
+        let (z, y) = match (traj.xs.last(), traj.ys.last()) {
+            (Some(z), Some(y)) => (*z, *y),
+            _ => {
+                return Err(InclineError::HoldupNotReached {
+                    depth: 0.0,
+                    mass: 0.0,
+                    target: m_t,
+                });
+            }
+        };
+        self.check_stop(stop, z, y[0], y[3], m_t)?;
+        let (nu, _) = self.nu_of(y[0]);
+        Ok(self.base_conditions(nu, y[1].exp(), y[2])?.2)
+    }
+
+    /// The error of a shot that did not stop at the hold-up target.
+    fn check_stop(&self, stop: StopReason, z: f64, x: f64, mass: f64, m_t: f64) -> Result<(), InclineError> {
+        match stop {
+            StopReason::Target => Ok(()),
+            StopReason::Packing => Err(InclineError::ReachedPacking {
+                depth: z,
+                nu: self.nu_of(x).0,
+                nu_m: self.nu_m,
+                mass,
+                target: m_t,
+            }),
+            StopReason::Diluted | StopReason::DepthLimit => Err(InclineError::HoldupNotReached {
+                depth: z,
+                mass,
+                target: m_t,
+            }),
+        }
+    }
+
+    /// Slip from (4.20), w' from (4.22) and the residual r = H − w'_(4.22)/w at a base with
+    /// ν, w and H = w'/w.
+    fn base_conditions(&self, nu: f64, w: f64, h: f64) -> Result<(f64, f64, f64), InclineError> {
+        let co = self.closure.eval(nu)?;
+        let slip = self.boundary.slip_from_tangential_balance(&co, w, self.tan_phi)?;
+        let w_prime_required = self
+            .boundary
+            .dw_dy_from_energy_balance(&co, w, slip, self.tan_phi)?;
+        Ok((slip, w_prime_required, h - w_prime_required / w))
     }
 
     /// The base conditions at depth `z` of a state `y`: slip from (4.20), w' from (4.22) and
@@ -367,11 +499,7 @@ impl Model {
     /// Closure and boundary errors (e.g. an unrepresentable slip).
     pub fn base_state(&self, z: f64, y: &[f64; N_STATE]) -> Result<BaseState, InclineError> {
         let (nu, w, h) = self.fields(y);
-        let co = self.closure.eval(nu)?;
-        let slip = self.boundary.slip_from_tangential_balance(&co, w, self.tan_phi)?;
-        let w_prime_required = self
-            .boundary
-            .dw_dy_from_energy_balance(&co, w, slip, self.tan_phi)?;
+        let (slip, w_prime_required, residual) = self.base_conditions(nu, w, h)?;
         Ok(BaseState {
             depth: z,
             nu,
@@ -379,7 +507,7 @@ impl Model {
             h,
             slip,
             w_prime_required,
-            residual: h - w_prime_required / w,
+            residual,
             y: *y,
         })
     }
@@ -391,7 +519,17 @@ impl Model {
     /// [`InclineError::ReachedPacking`] if the column reaches the packing guard before m_t;
     /// integration, closure and boundary errors.
     pub fn residual_for_holdup(&self, w_top: f64, m_t: f64) -> Result<(Shot, BaseState), InclineError> {
-        let shot = self.shoot_to_mass(w_top, m_t)?;
+        self.residual_for_holdup_with(w_top, m_t, &self.record.ode)
+    }
+
+    /// [`Self::residual_for_holdup`] with the given ODE settings.
+    pub(crate) fn residual_for_holdup_with(
+        &self,
+        w_top: f64,
+        m_t: f64,
+        ode: &OdeConfig,
+    ) -> Result<(Shot, BaseState), InclineError> {
+        let shot = self.shoot_to_mass_with(w_top, m_t, ode)?;
         let traj = &shot.trajectory;
         let (z, y) = match (traj.xs.last(), traj.ys.last()) {
             (Some(z), Some(y)) => (*z, *y),
@@ -403,26 +541,7 @@ impl Model {
                 });
             }
         };
-        match shot.stop {
-            StopReason::Target => {}
-            StopReason::Packing => {
-                let (nu, _, _) = self.fields(&y);
-                return Err(InclineError::ReachedPacking {
-                    depth: z,
-                    nu,
-                    nu_m: self.nu_m,
-                    mass: y[3],
-                    target: m_t,
-                });
-            }
-            StopReason::Diluted | StopReason::DepthLimit => {
-                return Err(InclineError::HoldupNotReached {
-                    depth: z,
-                    mass: y[3],
-                    target: m_t,
-                });
-            }
-        }
+        self.check_stop(shot.stop, z, y[0], y[3], m_t)?;
         let base = self.base_state(z, &y)?;
         Ok((shot, base))
     }
@@ -450,38 +569,86 @@ impl Model {
     }
 }
 
+/// The core of the column ODE: components 0–3 of the module docs (x, ln w, H, m), the only
+/// ones the shooting residual depends on.
+pub(crate) struct Core<'a> {
+    pub model: &'a Model,
+    pub target_mass: f64,
+}
+
+/// Derivatives of the core components and what the quadratures need.
+struct CoreRhs {
+    d: [f64; 4],
+    nu: f64,
+    w: f64,
+    slopes: ColumnSlopes,
+}
+
+/// The core derivatives at depth z (d/dz = −d/dY).
+#[inline]
+fn core_rhs(m: &Model, target_mass: f64, z: f64, y: &[f64]) -> Result<CoreRhs, InclineError> {
+    let (nu, gap) = m.nu_of(y[0]);
+    if gap.is_nan() || gap <= PACKING_GUARD * 1e-3 * m.nu_m {
+        // A trial step far past the guard event; the integrator cannot continue here.
+        return Err(InclineError::ReachedPacking {
+            depth: z,
+            nu,
+            nu_m: m.nu_m,
+            mass: y[3],
+            target: target_mass,
+        });
+    }
+    let w = y[1].exp();
+    let h = y[2];
+    let co = m.closure.eval(nu)?;
+    let slopes = co.column_slopes(w, h, m.cos_phi, m.e, m.tan_phi)?;
+    // dx/dν = 1/ν + 1/(ν_m − ν) = ν_m/(ν(ν_m − ν)).
+    let dx = -slopes.dnu_dy * (m.nu_m / (nu * gap));
+    Ok(CoreRhs {
+        d: [dx, -h, -slopes.dh_dy, nu],
+        nu,
+        w,
+        slopes,
+    })
+}
+
+impl OdeSystem<4> for Core<'_> {
+    type Error = InclineError;
+
+    fn rhs(&self, z: f64, y: &[f64; 4]) -> Result<[f64; 4], InclineError> {
+        Ok(core_rhs(self.model, self.target_mass, z, y)?.d)
+    }
+}
+
 impl OdeSystem<N_STATE> for Column<'_> {
     type Error = InclineError;
 
+    /// Components 4–9 are quadratures (nothing depends on them): the steps are those of the
+    /// core, so [`Model::holdup_residual`] equals the residual of a full shot exactly.
+    fn error_weights(&self) -> [f64; N_STATE] {
+        [1.0, 1.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+    }
+
     fn rhs(&self, z: f64, y: &[f64; N_STATE]) -> Result<[f64; N_STATE], InclineError> {
         let m = self.model;
-        let (nu, gap) = m.nu_of(y[0]);
-        if gap.is_nan() || gap <= PACKING_GUARD * 1e-3 * m.nu_m {
-            // A trial step far past the guard event; the integrator cannot continue here.
-            return Err(InclineError::ReachedPacking {
-                depth: z,
-                nu,
-                nu_m: m.nu_m,
-                mass: y[3],
-                target: self.target_mass,
-            });
-        }
-        let w = y[1].exp();
-        let h = y[2];
-        let co = m.closure.eval(nu)?;
-        // d/dz = −d/dY.
-        let dnu = co.dnu_dy(w, h, m.cos_phi)?;
-        let dh = co.dh_dy(w, h, m.cos_phi, m.e, m.tan_phi)?;
-        // dx/dν = ν_m/(ν(ν_m − ν)) = 1/ν + 1/(ν_m − ν).
-        let dx = -dnu * (1.0 / nu + 1.0 / gap);
-        let gamma = co.dissipation(w, m.e)?;
+        let CoreRhs { d, nu, w, slopes } = core_rhs(m, self.target_mass, z, y)?;
         let (du, s_du) = if m.tan_phi == 0.0 {
             // Horizontal bed, §4.4: S = 0, u' = 0; no velocity ODE.
             (0.0, 0.0)
         } else {
-            let du = co.du_dy(w, m.tan_phi)?;
-            (du, m.tan_phi * co.pressure(w)? * du)
+            (slopes.du_dy, m.tan_phi * slopes.pressure * slopes.du_dy)
         };
-        Ok([dx, -h, -dh, nu, du, nu * y[4], gamma, s_du, w, nu * w])
+        Ok([
+            d[0],
+            d[1],
+            d[2],
+            d[3],
+            du,
+            nu * y[4],
+            slopes.dissipation,
+            s_du,
+            w,
+            nu * w,
+        ])
     }
 }

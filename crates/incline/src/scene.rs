@@ -289,6 +289,22 @@ pub struct SolverSettings {
     /// Log-spaced scan (default true).
     #[serde(default = "default_true")]
     pub scan_log: bool,
+    /// The scan evaluates every `scan_stride`-th of the `scan_points` first and halves an
+    /// interval only where a root may hide in it (`solve::root::scan_adaptive`); 1 evaluates
+    /// every point; a stride beyond `scan_points` starts from the two ends. Default 8.
+    #[serde(default = "default_scan_stride")]
+    pub scan_stride: usize,
+    /// Relative (and absolute) tolerance of the scan shots (Dormand–Prince): the sign of the
+    /// residual needs few digits; brackets are refined at the preset's tolerances. Never
+    /// tighter than `rtol`. Default 1e-4.
+    #[serde(default = "default_scan_rtol")]
+    pub scan_rtol: f64,
+    /// A solution whose global energy balance (`checks::energy_residual`) is off by more than
+    /// this relative amount is rejected as an integration artefact (the balance holds to
+    /// ~1e3·rtol for Dormand–Prince; RK4 at h = 0.01 produced a false root with −0.40).
+    /// Default 1e-3.
+    #[serde(default = "default_energy_tolerance")]
+    pub energy_tolerance: f64,
     /// Largest depth integrated (default: from the isothermal scale height, see
     /// [`crate::Model::max_depth`]).
     pub max_depth: Option<f64>,
@@ -302,6 +318,15 @@ fn default_w_max() -> f64 {
 }
 fn default_scan_points() -> usize {
     72
+}
+fn default_scan_stride() -> usize {
+    8
+}
+fn default_scan_rtol() -> f64 {
+    1e-4
+}
+fn default_energy_tolerance() -> f64 {
+    1e-3
 }
 fn default_true() -> bool {
     true
@@ -321,6 +346,9 @@ impl Default for SolverSettings {
             w_top_max: default_w_max(),
             scan_points: default_scan_points(),
             scan_log: true,
+            scan_stride: default_scan_stride(),
+            scan_rtol: default_scan_rtol(),
+            energy_tolerance: default_energy_tolerance(),
             max_depth: None,
         }
     }
@@ -518,6 +546,24 @@ impl Scene {
             s.scan_points as f64,
             (2..=10_000).contains(&s.scan_points),
             "[2, 10000]",
+        )?;
+        check(
+            "solver.scan_stride",
+            s.scan_stride as f64,
+            (1..=10_000).contains(&s.scan_stride),
+            "[1, 10000]",
+        )?;
+        check(
+            "solver.scan_rtol",
+            s.scan_rtol,
+            s.scan_rtol > 0.0 && s.scan_rtol <= 1e-3,
+            "(0, 1e-3]",
+        )?;
+        check(
+            "solver.energy_tolerance",
+            s.energy_tolerance,
+            s.energy_tolerance > 0.0 && s.energy_tolerance <= 1.0,
+            "(0, 1]",
         )?;
         if let Some(d) = s.max_depth {
             check("solver.max_depth", d, d > 0.0 && d <= 1e12, "(0, 1e12]")?;

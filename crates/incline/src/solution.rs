@@ -2,7 +2,8 @@
 //! (β, ṁ (4.24), slip, u_top, u_bottom, ū, ν̄, w̄, w_top, w_base).
 
 use serde::Serialize;
-use solve::root::{find_root, scan_brackets};
+use solve::ode::Method;
+use solve::root::{RootConfig, ScanConfig, find_root, find_root_from, scan_adaptive, secant_polish};
 
 use crate::InclineError;
 use crate::model::{BaseState, Model, N_STATE, Shot, SolverRecord};
@@ -64,8 +65,21 @@ pub struct RootRecord {
     pub bracket: (f64, f64),
     /// The final residual r = H − w'_(4.22)/w at the base.
     pub residual: f64,
-    /// Root-finder iterations (0 for an exact zero on the scan).
+    /// Residual evaluations spent refining the bracket, both stages (0 for an exact zero on
+    /// the scan).
     pub iterations: usize,
+    /// Error estimate of the root: the final Brent bracket width, or the last secant step
+    /// (superlinear convergence makes it an upper bound). The ODE tolerance limits the
+    /// accuracy of the residual itself: see `docs/performance.md`.
+    pub w_top_error: f64,
+    /// How the root was refined: `"secant"` (scan-tolerance Brent, then a secant polish at
+    /// the preset's tolerances), `"brent"` (Brent at the preset's tolerances), `"exact"` (a
+    /// scan point with r = 0) or `"brent-on-column"` (prescribed w_top: Brent in the depth on the dense output of one
+    /// shot; `w_top_error` is then the bracket width in depth).
+    pub method: &'static str,
+    /// Relative residual of the global energy balance ([`crate::checks::energy_residual`]);
+    /// every returned solution has |residual| ≤ `solver.energy_tolerance`.
+    pub energy_residual: f64,
     /// ODE steps of the final integration.
     pub ode_steps: usize,
     /// The integrator's rough global-error indicator (Dormand–Prince), if any.
@@ -174,6 +188,27 @@ impl Solution {
     }
 }
 
+/// The secant polish stops when its step is below this many ODE rtol (relative to w_top):
+/// the residual is computed to about rtol and w_top to a few rtol (measured against the
+/// accurate preset: 2e-10 at rtol 1e-9), and the returned iterate is far better than the
+/// step (superlinear convergence).
+const POLISH_REL_TOL: f64 = 10.0;
+/// Most residual evaluations of the secant polish before falling back to Brent.
+const POLISH_ITERATIONS: usize = 6;
+
+/// A root refined from a scan bracket.
+struct Refined {
+    w_top: f64,
+    evaluations: usize,
+    error: f64,
+    method: &'static str,
+}
+
+/// The scan halves an interval where ln|r| deviates from a power law in w_top by more than
+/// this at one of its ends (`solve::root::ScanConfig::bend`); measured on the Chapter 4
+/// scenes, docs/performance.md.
+pub const SCAN_BEND: f64 = 0.5;
+
 impl Model {
     /// Every steady flow of the scene (§4.3): with a prescribed hold-up, scan w_top over the
     /// scene's range for sign changes of the base residual and refine each (Brent); with a
@@ -193,13 +228,28 @@ impl Model {
 
     fn solve_holdup(&self, m_t: f64) -> Result<SteadyFlows, InclineError> {
         let (a, b) = self.record.w_range;
-        let scan = scan_brackets(
-            |w| self.residual_for_holdup(w, m_t).map(|(_, base)| base.residual),
+        let scan_ode = self.record.scan_ode;
+        let scan = scan_adaptive(
+            |w| match self.holdup_residual_with(w, m_t, &scan_ode) {
+                // A column that runs out of mass is a physical outcome; any other failure
+                // at the scan's loose tolerances (a step past the packing guard, an
+                // overflow) is retried at the preset's.
+                Err(e)
+                    if scan_ode != self.record.ode && !matches!(e, InclineError::HoldupNotReached { .. }) =>
+                {
+                    self.holdup_residual(w, m_t)
+                }
+                r => r,
+            },
             a,
             b,
-            self.record.scan_points,
-            self.record.scan_log,
-        );
+            &ScanConfig {
+                points: self.record.scan_points,
+                stride: self.record.scan_stride,
+                log: self.record.scan_log,
+                bend: SCAN_BEND,
+            },
+        )?;
         let evaluated: Vec<(f64, f64)> = scan
             .samples
             .iter()
@@ -214,50 +264,29 @@ impl Model {
         let value_at = |x: f64| evaluated.iter().find(|(xi, _)| *xi == x).map(|(_, r)| *r);
         let mut solutions = Vec::new();
         let mut rejected = Vec::new();
-        for &(lo, hi) in &scan.brackets {
-            let root = if lo == hi {
-                Ok((lo, 0.0, 0))
+        // One fine-grid spacing (ratio for a log grid), to widen a bracket whose ends do not
+        // change sign at the preset's tolerances (the scan ran at looser ones).
+        let n = self.record.scan_points.max(2) as f64 - 1.0;
+        let widen = |lo: f64, hi: f64, k: f64| -> (f64, f64) {
+            if self.record.scan_log {
+                let q = ((b / a).ln() * k / n).exp();
+                ((lo / q).max(a), (hi * q).min(b))
             } else {
-                find_root(
-                    |w| self.residual_for_holdup(w, m_t).map(|(_, base)| base.residual),
-                    lo,
-                    hi,
-                    &self.record.root,
-                )
-                .map(|r| (r.x, r.f, r.iterations))
-                .map_err(InclineError::from)
-            };
-            let (w, f, iterations) = match root {
-                Ok(r) => r,
-                Err(e) => {
-                    rejected.push(((lo, hi), e.to_string()));
-                    continue;
-                }
-            };
-            // A sign change through a pole of the residual converges with |r| large.
-            let ends = value_at(lo)
-                .unwrap_or(f64::INFINITY)
-                .abs()
-                .min(value_at(hi).unwrap_or(f64::INFINITY).abs());
-            if lo != hi && f.abs() > 1e-3 * ends {
-                rejected.push((
-                    (lo, hi),
-                    format!("sign change is not a root: |r| = {f:e} at w_top = {w}"),
-                ));
-                continue;
+                let d = (b - a) * k / n;
+                ((lo - d).max(a), (hi + d).min(b))
             }
-            match self.residual_for_holdup(w, m_t) {
-                Ok((shot, base)) => {
-                    let root = RootRecord {
-                        bracket: (lo, hi),
-                        residual: base.residual,
-                        iterations,
-                        ode_steps: shot.trajectory.info.steps,
-                        ode_error_estimate: shot.trajectory.info.error_estimate,
-                    };
-                    solutions.push(self.assemble(shot, base, root, solutions.len() + 1)?);
-                }
-                Err(e) => rejected.push(((lo, hi), e.to_string())),
+        };
+        for &(lo, hi) in &scan.brackets {
+            match self.flow_in_bracket(
+                m_t,
+                (lo, hi),
+                value_at(lo),
+                value_at(hi),
+                &widen,
+                solutions.len() + 1,
+            ) {
+                Ok(sol) => self.accept(sol, (lo, hi), &mut solutions, &mut rejected),
+                Err(reason) => rejected.push(((lo, hi), reason)),
             }
         }
         if solutions.is_empty() {
@@ -281,6 +310,261 @@ impl Model {
             rejected,
             settings: self.record,
         })
+    }
+
+    /// The steady flow in a bracket of the shooting residual (values at scan tolerance):
+    /// the refined root ([`Self::refine_bracket`]), the full shot there and its scalars; a
+    /// sign change that is not a root (a pole: |r| stays above 1e-3 of the bracket ends) is
+    /// refused. `Err` carries the reason.
+    fn flow_in_bracket(
+        &self,
+        m_t: f64,
+        (lo, hi): (f64, f64),
+        r_lo: Option<f64>,
+        r_hi: Option<f64>,
+        widen: &dyn Fn(f64, f64, f64) -> (f64, f64),
+        label: usize,
+    ) -> Result<Solution, String> {
+        let refined = self
+            .refine_bracket(m_t, (lo, hi), r_lo, r_hi, widen)
+            .map_err(|e| e.to_string())?;
+        let w = refined.w_top;
+        // The full shot (with the quadratures) at the root: the same steps and residual.
+        let (shot, base) = self.residual_for_holdup(w, m_t).map_err(|e| e.to_string())?;
+        let ends = r_lo
+            .unwrap_or(f64::INFINITY)
+            .abs()
+            .min(r_hi.unwrap_or(f64::INFINITY).abs());
+        let f = base.residual;
+        if lo != hi && f.abs() > 1e-3 * ends {
+            return Err(format!("sign change is not a root: |r| = {f:e} at w_top = {w}"));
+        }
+        let root = RootRecord {
+            bracket: (lo, hi),
+            residual: f,
+            iterations: refined.evaluations,
+            w_top_error: refined.error,
+            method: refined.method,
+            energy_residual: f64::NAN,
+            ode_steps: shot.trajectory.info.steps,
+            ode_error_estimate: shot.trajectory.info.error_estimate,
+        };
+        self.assemble(shot, base, root, label).map_err(|e| e.to_string())
+    }
+
+    /// The steady flow with hold-up m_t nearest to a guess of w_top — for sweeps and
+    /// continuation, where a neighbouring solution is known: no scan, a bracket search
+    /// outward from `w_guess` at scan tolerances (factors 1.05, 1.1, 1.21, … on both sides,
+    /// inside `solver.w_top_min..w_top_max`), then the refinement and checks of
+    /// [`Model::solve`] (scan-tolerance Brent, secant polish at the preset's tolerances,
+    /// energy balance). The nearest sign change is taken; other flows farther away are not
+    /// looked for (use [`Model::solve`] for all of them).
+    ///
+    /// # Errors
+    /// [`InclineError::OutOfRange`] for a guess outside the w_top range or a scene with a
+    /// prescribed w_top; [`InclineError::NoSteadyState`] when no sign change is found within
+    /// the range (at most 2 × 40 shots); [`InclineError::Rejected`] when the root found there
+    /// fails a check (the reason is given).
+    pub fn solve_near(&self, w_guess: f64) -> Result<Solution, InclineError> {
+        let Target::Holdup(m_t) = self.target else {
+            return Err(InclineError::OutOfRange {
+                key: "flow.m_t",
+                value: f64::NAN,
+                range: "a prescribed hold-up (solve_near searches in w_top)",
+            });
+        };
+        let (a, b) = self.record.w_range;
+        if !(w_guess.is_finite() && w_guess >= a && w_guess <= b) {
+            return Err(InclineError::OutOfRange {
+                key: "w_guess",
+                value: w_guess,
+                range: "[solver.w_top_min, solver.w_top_max]",
+            });
+        }
+        let scan_ode = self.record.scan_ode;
+        let r = |w: f64| {
+            self.holdup_residual_with(w, m_t, &scan_ode)
+                .ok()
+                .filter(|v| v.is_finite())
+        };
+        // The last point evaluated on each side (outward from the guess), while that side is
+        // alive (evaluable and inside the range).
+        let r0 = r(w_guess);
+        let mut evaluated = 1;
+        let mut sides: [Option<(f64, f64)>; 2] = [r0.map(|f| (w_guess, f)), r0.map(|f| (w_guess, f))];
+        let mut bracket = (r0 == Some(0.0)).then_some(((w_guess, 0.0), (w_guess, 0.0)));
+        let mut q: f64 = 1.05;
+        let mut reach = (w_guess, w_guess);
+        while bracket.is_none() && sides.iter().any(Option::is_some) && evaluated < 80 {
+            for (k, side) in sides.iter_mut().enumerate() {
+                let Some((x0, f0)) = *side else { continue };
+                let x = if k == 0 {
+                    (w_guess / q).max(a)
+                } else {
+                    (w_guess * q).min(b)
+                };
+                if x == x0 {
+                    *side = None;
+                    continue;
+                }
+                evaluated += 1;
+                *side = r(x).map(|f| (x, f));
+                if let Some((_, f)) = *side {
+                    if k == 0 {
+                        reach.0 = x;
+                    } else {
+                        reach.1 = x;
+                    }
+                    if bracket.is_none() && (f == 0.0 || (f > 0.0) != (f0 > 0.0)) {
+                        bracket = Some(if k == 0 {
+                            ((x, f), (x0, f0))
+                        } else {
+                            ((x0, f0), (x, f))
+                        });
+                    }
+                }
+            }
+            q *= q;
+        }
+        let Some(((lo, flo), (hi, fhi))) = bracket else {
+            return Err(InclineError::NoSteadyState {
+                w_min: reach.0,
+                w_max: reach.1,
+                points: evaluated,
+                evaluated,
+                r_first: f64::NAN,
+                r_last: r0.unwrap_or(f64::NAN),
+                phi_deg: self.phi.to_degrees(),
+            });
+        };
+        // Fall-back brackets: the search bracket widened by 5 % steps.
+        let widen = |l: f64, h: f64, k: f64| -> (f64, f64) {
+            let g = 1.05f64.powf(k);
+            ((l / g).max(a), (h * g).min(b))
+        };
+        let sol = self
+            .flow_in_bracket(m_t, (lo, hi), Some(flo), Some(fhi), &widen, 1)
+            .map_err(|reason| InclineError::Rejected {
+                w_top: w_guess,
+                reason,
+            })?;
+        let mut kept = Vec::new();
+        let mut rejected = Vec::new();
+        self.accept(sol, (lo, hi), &mut kept, &mut rejected);
+        match (kept.pop(), rejected.pop()) {
+            (Some(s), _) => Ok(s),
+            (None, Some((_, reason))) => Err(InclineError::Rejected {
+                w_top: w_guess,
+                reason,
+            }),
+            (None, None) => Err(InclineError::Indeterminate),
+        }
+    }
+
+    /// The root in a scan bracket at the preset's tolerances. With looser scan tolerances:
+    /// Brent with the scan's ODE settings first (cheap; its end values are the scan's), then
+    /// a secant polish with the preset's from that root, with the scan bracket's secant slope
+    /// (converged when the step is below `root.x_tol + 10·rtol·w_top`,
+    /// [`POLISH_REL_TOL`]). If the polish leaves the bracket or does not converge, Brent with the
+    /// preset's settings on brackets around the coarse root (10, 100, 1000 times the scan
+    /// rtol wide) and then on the scan bracket widened by up to two grid spacings.
+    fn refine_bracket(
+        &self,
+        m_t: f64,
+        (lo, hi): (f64, f64),
+        r_lo: Option<f64>,
+        r_hi: Option<f64>,
+        widen: &dyn Fn(f64, f64, f64) -> (f64, f64),
+    ) -> Result<Refined, InclineError> {
+        let mut residual = |w: f64| self.holdup_residual(w, m_t);
+        if lo == hi {
+            residual(lo)?;
+            return Ok(Refined {
+                w_top: lo,
+                evaluations: 1,
+                error: 0.0,
+                method: "exact",
+            });
+        }
+        let scan_ode = self.record.scan_ode;
+        let mut spent = 0;
+        let mut candidates: Vec<(f64, f64)> = Vec::new();
+        if let (Some(fa), Some(fb), Method::DormandPrince { rtol: scan_rtol, .. }) =
+            (r_lo, r_hi, scan_ode.method)
+            && scan_ode != self.record.ode
+        {
+            // A failure here (e.g. a scan-tolerance shot reaching the packing guard) only
+            // skips to the brackets below.
+            if let Ok(coarse) = find_root_from(
+                |w| self.holdup_residual_with(w, m_t, &scan_ode),
+                (lo, fa),
+                (hi, fb),
+                &RootConfig {
+                    x_tol: scan_rtol * lo,
+                    ..self.record.root
+                },
+            ) {
+                spent += coarse.iterations;
+                let rtol = match self.record.ode.method {
+                    Method::DormandPrince { rtol, .. } => rtol,
+                    Method::Rk4 { .. } => 0.0,
+                };
+                let polish = secant_polish(
+                    &mut residual,
+                    coarse.x,
+                    // The chord of the scan bracket (its values are at scan tolerance).
+                    (fb - fa) / (hi - lo),
+                    widen(lo, hi, 1.0),
+                    POLISH_REL_TOL * rtol,
+                    &RootConfig {
+                        max_iterations: POLISH_ITERATIONS,
+                        ..self.record.root
+                    },
+                );
+                match polish {
+                    Ok(p) => {
+                        return Ok(Refined {
+                            w_top: p.x,
+                            evaluations: spent + p.evaluations,
+                            error: p.step,
+                            method: "secant",
+                        });
+                    }
+                    Err(solve::SolveError::System(e)) => return Err(e),
+                    Err(_) => spent += POLISH_ITERATIONS,
+                }
+                let mut delta = 10.0 * scan_rtol;
+                for _ in 0..3 {
+                    candidates.push((
+                        (coarse.x * (1.0 - delta)).max(lo),
+                        (coarse.x * (1.0 + delta)).min(hi),
+                    ));
+                    delta *= 10.0;
+                }
+            }
+        }
+        for k in [0.0, 1.0, 2.0] {
+            candidates.push(widen(lo, hi, k));
+        }
+        let mut last = None;
+        for (l, h) in candidates {
+            match find_root(&mut residual, l, h, &self.record.root) {
+                Ok(r) => {
+                    return Ok(Refined {
+                        w_top: r.x,
+                        evaluations: spent + r.evaluations,
+                        error: r.bracket.1 - r.bracket.0,
+                        method: "brent",
+                    });
+                }
+                Err(e @ solve::SolveError::NoBracket { .. }) => {
+                    spent += 2;
+                    last = Some(e);
+                }
+                Err(e) => return Err(e.into()),
+            }
+        }
+        Err(last.map_or(InclineError::Indeterminate, InclineError::from))
     }
 
     fn solve_top(&self, w_top: f64, m_max: f64) -> Result<SteadyFlows, InclineError> {
@@ -322,13 +606,13 @@ impl Model {
                 continue;
             }
             let found = if r0 == 0.0 {
-                Ok((z0, 0.0, 0))
+                Ok((z0, 0.0, 0, 0.0))
             } else {
                 find_root(residual_at, z0, z1, &self.record.root)
-                    .map(|r| (r.x, r.f, r.iterations))
+                    .map(|r| (r.x, r.f, r.iterations, r.bracket.1 - r.bracket.0))
                     .map_err(InclineError::from)
             };
-            let (zb, f, iterations) = match found {
+            let (zb, f, iterations, width) = match found {
                 Ok(v) => v,
                 Err(e) => {
                     rejected.push(((z0, z1), e.to_string()));
@@ -348,10 +632,14 @@ impl Model {
                 bracket: (z0, z1),
                 residual: base.residual,
                 iterations,
+                w_top_error: width,
+                method: if r0 == 0.0 { "exact" } else { "brent-on-column" },
+                energy_residual: f64::NAN,
                 ode_steps: traj.info.steps,
                 ode_error_estimate: traj.info.error_estimate,
             };
-            solutions.push(self.assemble(shot.clone(), base, root, solutions.len() + 1)?);
+            let sol = self.assemble(shot.clone(), base, root, solutions.len() + 1)?;
+            self.accept(sol, (z0, z1), &mut solutions, &mut rejected);
         }
         if solutions.is_empty() {
             let (z, m) = traj
@@ -371,6 +659,34 @@ impl Model {
             rejected,
             settings: self.record,
         })
+    }
+
+    /// Keeps a solution that satisfies the global energy balance to `solver.energy_tolerance`
+    /// ([`crate::checks::energy_residual`], recorded in [`RootRecord::energy_residual`]);
+    /// anything else is not a steady flow of the equations but an artefact of the integration
+    /// (e.g. a false root of fixed-step RK4 in a stiff cold column) and goes to `rejected`.
+    fn accept(
+        &self,
+        mut sol: Solution,
+        bracket: (f64, f64),
+        solutions: &mut Vec<Solution>,
+        rejected: &mut Vec<((f64, f64), String)>,
+    ) {
+        let tol = self.record.energy_tolerance;
+        match crate::checks::energy_residual(self, &sol) {
+            Ok(r) if r.abs() <= tol => {
+                sol.root.energy_residual = r;
+                solutions.push(sol);
+            }
+            Ok(r) => rejected.push((
+                bracket,
+                format!(
+                    "fails the global energy balance: relative residual {r:e} > solver.energy_tolerance = {tol:e} at w_top = {} (an integration artefact, not a steady flow)",
+                    sol.scalars.w_top
+                ),
+            )),
+            Err(e) => rejected.push((bracket, format!("energy balance not evaluable: {e}"))),
+        }
     }
 
     /// Scalars of one solution from the base state and the trajectory (module docs of

@@ -62,4 +62,5 @@ mod restitution;
 
 pub use closure::{Coefficients, DEFAULT_NU_M, JenkinsRichman, ValueAndSlope};
 pub use error::KineticError;
+pub use relations::ColumnSlopes;
 pub use restitution::Restitution;

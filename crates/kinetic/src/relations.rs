@@ -205,3 +205,75 @@ impl Coefficients {
         )
     }
 }
+
+/// The slopes of the steady incline column at one point, from [`Coefficients::column_slopes`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ColumnSlopes {
+    /// ν' of eq. (4.12).
+    pub dnu_dy: f64,
+    /// H' of eq. (4.9) with the sign of χ² corrected.
+    pub dh_dy: f64,
+    /// u' of eq. (4.13) (0 when S/P = 0).
+    pub du_dy: f64,
+    /// Γ of eq. (4.7).
+    pub dissipation: f64,
+    /// P of eq. (4.4).
+    pub pressure: f64,
+}
+
+impl Coefficients {
+    /// ν', H', u', Γ and P of the incline column at once: the same arithmetic as
+    /// [`Self::dnu_dy`], [`Self::dh_dy`], [`Self::du_dy`], [`Self::dissipation`] and
+    /// [`Self::pressure`] (the results are identical), with the inputs validated once and
+    /// one finiteness test, for the right-hand side of the column ODE.
+    ///
+    /// # Domain
+    /// `w` > 0, `big_h` = w'/w finite, `cos_phi` ∈ [0, 1], `stress_ratio` = S/P finite.
+    ///
+    /// # Errors
+    /// [`KineticError::OutOfRange`] (`w`, `H`, `cos_phi`, `stress_ratio`);
+    /// [`KineticError::Overflow`] (`column slopes`) if any result is not finite.
+    pub fn column_slopes(
+        &self,
+        w: f64,
+        big_h: f64,
+        cos_phi: f64,
+        e: Restitution,
+        stress_ratio: f64,
+    ) -> Result<ColumnSlopes, KineticError> {
+        let w = check_positive("w", w, "(0, inf), finite")?;
+        let hh = check_finite("H", big_h)?;
+        let c = check_cos_phi(cos_phi)?;
+        let r = check_finite("stress_ratio", stress_ratio)?;
+        let w2 = w * w;
+        let p = 4.0 * self.g + 1.0;
+        let dnu_dy = (-self.nu * c - 2.0 * p * hh * self.nu * w2) / (w2 * (p + 4.0 * self.nu * self.dg));
+        let gf = self.g + 0.25;
+        let f2_over_e = gf * gf / self.g2_e;
+        let chi2 = 0.5 * self.inv_m() * (6.0 * e.one_minus() - 2.5 * PI * f2_over_e * r * r);
+        let h = self.h;
+        let dh_dy =
+            (1.0 - 2.0 * h) * hh * c / ((4.0 * self.g + 1.0) * w * w) - (4.0 * h + 1.0) * hh * hh + chi2;
+        let f_over_e = self.g * (self.g + 0.25) / self.g2_e;
+        let du_dy = 2.5 * SQRT_PI * w * r * f_over_e;
+        let dissipation = 24.0 * e.one_minus() * self.nu * self.g * w * w * w / SQRT_PI;
+        let pressure = self.nu * (4.0 * self.g + 1.0) * w * w;
+        let s = ColumnSlopes {
+            dnu_dy,
+            dh_dy,
+            du_dy,
+            dissipation,
+            pressure,
+        };
+        if [dnu_dy, dh_dy, du_dy, dissipation, pressure, chi2]
+            .iter()
+            .all(|v| v.is_finite())
+        {
+            Ok(s)
+        } else {
+            Err(KineticError::Overflow {
+                quantity: "column slopes",
+            })
+        }
+    }
+}

@@ -31,6 +31,17 @@ pub enum SolveError<E> {
         /// f(b).
         fb: f64,
     },
+    /// An open iteration (the secant polish) stepped to `x` outside [lo, hi], or stalled on a
+    /// flat secant (`x` is then the iterate where it stalled).
+    #[error("iterate {x} left [{lo}, {hi}] (or the secant is flat there)")]
+    LeftInterval {
+        /// The iterate.
+        x: f64,
+        /// Lower end of the allowed interval.
+        lo: f64,
+        /// Upper end.
+        hi: f64,
+    },
     /// An iteration hit its bound before meeting its tolerance.
     #[error("not converged after {iterations} iterations; last residual {residual}")]
     NotConverged {
@@ -73,6 +84,7 @@ impl SolveError<Infallible> {
                 SolveError::InvalidConfig { name, value, range }
             }
             SolveError::NoBracket { a, b, fa, fb } => SolveError::NoBracket { a, b, fa, fb },
+            SolveError::LeftInterval { x, lo, hi } => SolveError::LeftInterval { x, lo, hi },
             SolveError::NotConverged { iterations, residual } => {
                 SolveError::NotConverged { iterations, residual }
             }

@@ -13,6 +13,16 @@ pub trait OdeSystem<const N: usize> {
     /// dy/dx at (x, y); an Err stops the integration and is returned as
     /// [`SolveError::System`].
     fn rhs(&self, x: f64, y: &[f64; N]) -> Result<[f64; N], Self::Error>;
+
+    /// Weight of each component in the Dormand–Prince error norm, each finite and ≥ 0 with a
+    /// positive sum (else every weight is taken as 1). Weight 0 excludes a *quadrature*
+    /// component — one that no derivative depends on, like ∫g(y) dx — from step-size
+    /// control: it is integrated on the steps the other components choose, with their order,
+    /// and the other components' trajectory is then exactly that of the system without it.
+    /// Default: 1 for every component.
+    fn error_weights(&self) -> [f64; N] {
+        [1.0; N]
+    }
 }
 
 /// An event function g(x, y): the integration stops where it crosses zero.
@@ -22,7 +32,8 @@ pub type Event<'a, const N: usize> = &'a dyn Fn(f64, &[f64; N]) -> f64;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Method {
     /// Adaptive Dormand–Prince 5(4) \[1\] with dense output. A step is accepted when the RMS
-    /// over components of `err_i / (atol + rtol·max(|y_i|, |y_i'|))` is ≤ 1, where `err_i` is
+    /// over components of `err_i / (atol + rtol·max(|y_i|, |y_i'|))` (weighted by
+    /// [`OdeSystem::error_weights`]) is ≤ 1, where `err_i` is
     /// the embedded 4th-order local-error estimate (the 5th-order solution is propagated).
     DormandPrince {
         /// Relative tolerance, in [0, 1].
@@ -161,15 +172,17 @@ pub struct Trajectory<const N: usize> {
 impl<const N: usize> Trajectory<N> {
     /// State at any x in the integrated range (DOPRI5 dense output, 4th order; cubic Hermite
     /// for RK4, 3rd order locally, matching RK4's 4th-order global error). `None` outside the
-    /// range or for non-finite x.
+    /// range or for non-finite x; from [`integrate_to_end`], `None` except at the two stored
+    /// points.
     pub fn at(&self, x: f64) -> Option<[f64; N]> {
         let (&first, &last) = (self.xs.first()?, self.xs.last()?);
         let (lo, hi) = (first.min(last), first.max(last));
         if !(lo..=hi).contains(&x) {
             return None;
         }
-        if self.segments.is_empty() {
-            return self.ys.first().copied();
+        if self.segments.is_empty() || self.segments.len() + 1 != self.xs.len() {
+            // From `integrate_to_end` (or a zero-length range): only the stored points.
+            return self.xs.iter().position(|&xi| xi == x).map(|i| self.ys[i]);
         }
         let forward = last >= first;
         // Index of the segment whose start is the last point not beyond x.
@@ -255,6 +268,17 @@ const SAFETY: f64 = 0.9;
 const FAC_MIN: f64 = 0.2;
 const FAC_MAX: f64 = 5.0;
 
+/// The error weights of `system` and their sum; all 1 (sum N) if they are invalid.
+fn weights<const N: usize, S: OdeSystem<N>>(system: &S) -> ([f64; N], f64) {
+    let w = system.error_weights();
+    let sum: f64 = w.iter().sum();
+    if w.iter().all(|v| v.is_finite() && *v >= 0.0) && sum > 0.0 && sum.is_finite() {
+        (w, sum)
+    } else {
+        ([1.0; N], N as f64)
+    }
+}
+
 fn finite<const N: usize>(y: &[f64; N]) -> bool {
     y.iter().all(|v| v.is_finite())
 }
@@ -285,6 +309,36 @@ pub fn integrate<const N: usize, S: OdeSystem<N>>(
     config: &OdeConfig,
     event: Option<Event<'_, N>>,
 ) -> Result<Trajectory<N>, SolveError<S::Error>> {
+    run(system, x0, y0, x_end, config, event, true)
+}
+
+/// [`integrate`] keeping only the start and the end (or event) point: the same steps, the
+/// same end state bit for bit, without storing the trajectory or building the continuous
+/// extension of steps where no event fires — for a shooting residual that needs only the
+/// end. [`Trajectory::at`] answers only at the two stored points.
+///
+/// # Errors
+/// As [`integrate`].
+pub fn integrate_to_end<const N: usize, S: OdeSystem<N>>(
+    system: &S,
+    x0: f64,
+    y0: [f64; N],
+    x_end: f64,
+    config: &OdeConfig,
+    event: Option<Event<'_, N>>,
+) -> Result<Trajectory<N>, SolveError<S::Error>> {
+    run(system, x0, y0, x_end, config, event, false)
+}
+
+fn run<const N: usize, S: OdeSystem<N>>(
+    system: &S,
+    x0: f64,
+    y0: [f64; N],
+    x_end: f64,
+    config: &OdeConfig,
+    event: Option<Event<'_, N>>,
+    store: bool,
+) -> Result<Trajectory<N>, SolveError<S::Error>> {
     config.validate().map_err(SolveError::widen)?;
     check(x0.is_finite(), "x0", x0, "finite").map_err(SolveError::widen)?;
     check(x_end.is_finite(), "x_end", x_end, "finite").map_err(SolveError::widen)?;
@@ -295,6 +349,7 @@ pub fn integrate<const N: usize, S: OdeSystem<N>>(
         system,
         evals: 0,
         event,
+        store,
     };
     match config.method {
         Method::DormandPrince {
@@ -311,6 +366,9 @@ struct Ctx<'a, const N: usize, S: OdeSystem<N>> {
     system: &'a S,
     evals: usize,
     event: Option<Event<'a, N>>,
+    /// Keep every accepted point and its continuous extension ([`integrate`]); else only
+    /// the ends ([`integrate_to_end`]).
+    store: bool,
 }
 
 /// Precision of event refinement, as a fraction of the step.
@@ -369,11 +427,12 @@ impl<const N: usize, S: OdeSystem<N>> Ctx<'_, N, S> {
         rtol: f64,
         atol: f64,
     ) -> Result<f64, SolveError<S::Error>> {
+        let (wt, wsum) = weights(self.system);
         let rms = |v: &dyn Fn(usize) -> f64| -> f64 {
             if N == 0 {
                 0.0
             } else {
-                ((0..N).map(|j| v(j) * v(j)).sum::<f64>() / N as f64).sqrt()
+                ((0..N).map(|j| wt[j] * v(j) * v(j)).sum::<f64>() / wsum).sqrt()
             }
         };
         let sk = |j: usize| atol + rtol * y0[j].abs();
@@ -429,6 +488,7 @@ impl<const N: usize, S: OdeSystem<N>> Ctx<'_, N, S> {
             None => self.initial_step(x0, &y0, &k1, span, dir, rtol, atol)?,
         } * dir;
         let (mut x, mut y) = (x0, y0);
+        let (wt, wsum) = weights(self.system);
         let mut g_prev = self.g(x0, &y0)?;
         let (mut steps, mut rejected) = (0usize, 0usize);
         let mut err_sum = 0.0;
@@ -463,10 +523,10 @@ impl<const N: usize, S: OdeSystem<N>> Ctx<'_, N, S> {
                 ((0..N)
                     .map(|j| {
                         let sc = atol + rtol * y[j].abs().max(y5[j].abs());
-                        (est[j] / sc).powi(2)
+                        wt[j] * (est[j] / sc).powi(2)
                     })
                     .sum::<f64>()
-                    / N as f64)
+                    / wsum)
                     .sqrt()
             };
             if !err.is_finite() {
@@ -488,24 +548,34 @@ impl<const N: usize, S: OdeSystem<N>> Ctx<'_, N, S> {
             }
             steps += 1;
             err_sum += est.iter().fold(0.0_f64, |m, e| m.max(e.abs()));
-            let dense: [f64; N] = std::array::from_fn(|j| {
-                h * (D1 * k1[j] + D3 * k3[j] + D4 * k4[j] + D5 * k5[j] + D6 * k6[j] + D7 * k7[j])
-            });
-            let ydiff: [f64; N] = std::array::from_fn(|j| y5[j] - y[j]);
-            let bspl: [f64; N] = std::array::from_fn(|j| h * k1[j] - ydiff[j]);
-            let r = [
-                y,
-                ydiff,
-                bspl,
-                std::array::from_fn(|j| ydiff[j] - h * k7[j] - bspl[j]),
-                dense,
-            ];
+            let dense_output = || -> [[f64; N]; 5] {
+                let dense: [f64; N] = std::array::from_fn(|j| {
+                    h * (D1 * k1[j] + D3 * k3[j] + D4 * k4[j] + D5 * k5[j] + D6 * k6[j] + D7 * k7[j])
+                });
+                let ydiff: [f64; N] = std::array::from_fn(|j| y5[j] - y[j]);
+                let bspl: [f64; N] = std::array::from_fn(|j| h * k1[j] - ydiff[j]);
+                [
+                    y,
+                    ydiff,
+                    bspl,
+                    std::array::from_fn(|j| ydiff[j] - h * k7[j] - bspl[j]),
+                    dense,
+                ]
+            };
             let x_new = if last { x_end } else { x + h };
             let g_new = self.g(x_new, &y5)?;
-            tr.segments.push(Segment::Dopri { h, r });
-            if let (Some(gp), Some(gn)) = (g_prev, g_new)
-                && (gn == 0.0 || (gp != 0.0 && (gp > 0.0) != (gn > 0.0)))
-            {
+            let crossing = matches!((g_prev, g_new), (Some(gp), Some(gn))
+                if gn == 0.0 || (gp != 0.0 && (gp > 0.0) != (gn > 0.0)));
+            // The continuous extension is built only where it is kept or an event is located.
+            let r = if self.store || crossing {
+                dense_output()
+            } else {
+                [[0.0; N]; 5]
+            };
+            if self.store {
+                tr.segments.push(Segment::Dopri { h, r });
+            }
+            if let (true, Some(gp), Some(gn)) = (crossing, g_prev, g_new) {
                 let (xe, ye) = if gn == 0.0 {
                     (x_new, y5)
                 } else {
@@ -530,8 +600,10 @@ impl<const N: usize, S: OdeSystem<N>> Ctx<'_, N, S> {
                 return Ok(tr);
             }
             g_prev = g_new;
-            tr.xs.push(x_new);
-            tr.ys.push(y5);
+            if self.store || last {
+                tr.xs.push(x_new);
+                tr.ys.push(y5);
+            }
             if last {
                 tr.info = self.info(steps, rejected, Some(err_sum), method);
                 return Ok(tr);
@@ -675,11 +747,13 @@ impl<const N: usize, S: OdeSystem<N>> Ctx<'_, N, S> {
                     let ke = self.f_req(xe, &ye)?;
                     (xe, ye, ke)
                 };
-                tr.segments.push(Segment::Hermite {
-                    h: xe - x,
-                    f0: k1,
-                    f1: ke,
-                });
+                if self.store {
+                    tr.segments.push(Segment::Hermite {
+                        h: xe - x,
+                        f0: k1,
+                        f1: ke,
+                    });
+                }
                 tr.xs.push(xe);
                 tr.ys.push(ye);
                 tr.event = Some((xe, ye));
@@ -687,9 +761,13 @@ impl<const N: usize, S: OdeSystem<N>> Ctx<'_, N, S> {
                 return Ok(tr);
             }
             g_prev = g_new;
-            tr.segments.push(Segment::Hermite { h, f0: k1, f1: k_new });
-            tr.xs.push(x_new);
-            tr.ys.push(y_new);
+            if self.store {
+                tr.segments.push(Segment::Hermite { h, f0: k1, f1: k_new });
+            }
+            if self.store || last {
+                tr.xs.push(x_new);
+                tr.ys.push(y_new);
+            }
             if last {
                 tr.info = self.info(steps, 0, None, method);
                 return Ok(tr);

@@ -111,6 +111,29 @@ pub fn find_root<E, F: FnMut(f64) -> Result<f64, E>>(
     brent(eval, a, fa, b, fb, cfg)
 }
 
+/// [`find_root`] on a bracket whose end values f(a), f(b) are already known (e.g. from a
+/// scan): no evaluation is spent on the ends. Same errors as [`find_root`].
+pub fn find_root_from<E, F: FnMut(f64) -> Result<f64, E>>(
+    mut f: F,
+    (a, fa): (f64, f64),
+    (b, fb): (f64, f64),
+    cfg: &RootConfig,
+) -> Result<Root, SolveError<E>> {
+    cfg.validate().map_err(SolveError::widen)?;
+    for (name, v) in [("a", a), ("b", b), ("f(a)", fa), ("f(b)", fb)] {
+        check(v.is_finite(), name, v, "finite").map_err(SolveError::widen)?;
+    }
+    let eval = |x: f64| -> Result<f64, SolveError<E>> {
+        let v = f(x).map_err(SolveError::System)?;
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(SolveError::NonFinite { x })
+        }
+    };
+    brent(eval, a, fa, b, fb, cfg)
+}
+
 /// Brent's zeroin on a bracket whose end values are known.
 pub(crate) fn brent<E, F: FnMut(f64) -> Result<f64, SolveError<E>>>(
     mut f: F,
@@ -278,4 +301,282 @@ pub fn scan_brackets<E, F: FnMut(f64) -> Result<f64, E>>(
         scan.samples.push((x, v));
     }
     scan
+}
+
+/// Settings of [`scan_adaptive`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ScanConfig {
+    /// Points of the fine grid spanning [a, b] (ends included), ≥ 2: the resolution of
+    /// [`scan_brackets`] with the same `n`.
+    pub points: usize,
+    /// The first pass evaluates every `stride`-th fine point (and the last), ≥ 1; 1 is the
+    /// plain fine scan.
+    pub stride: usize,
+    /// Geometric spacing (both ends > 0).
+    pub log: bool,
+    /// An interval is halved when ln|f| bends at one of its ends by more than this: the
+    /// change of slope of ln|f| across the sample times the spacing (the deviation from a
+    /// power law, in ln|f|), finite, ≥ 0.
+    pub bend: f64,
+}
+
+impl ScanConfig {
+    /// `InvalidConfig` naming the first setting out of range.
+    pub fn validate(&self) -> Result<(), SolveError<Infallible>> {
+        check(self.points >= 2, "points", self.points as f64, ">= 2")?;
+        check(self.stride >= 1, "stride", self.stride as f64, ">= 1")?;
+        check(
+            self.bend.is_finite() && self.bend >= 0.0,
+            "bend",
+            self.bend,
+            "finite, >= 0",
+        )
+    }
+}
+
+/// The sign-change brackets of f on the fine grid of `cfg`, evaluating f on every
+/// `stride`-th grid point first and halving an interval (down to the fine spacing) only
+/// where a root may hide in it.
+///
+/// An interval between consecutive samples is halved when
+/// - f changes sign or vanishes on it (so that several roots inside are separated as the
+///   fine scan separates them),
+/// - f could be evaluated at one end and not at the other (the fine scan may find brackets
+///   next to the edge of the domain),
+/// - |f| has a local minimum over the samples at one of its ends (a pair of roots can hide
+///   next to it without a sign change), or
+/// - ln|f| bends at one of its ends by more than `bend` (see [`ScanConfig::bend`]).
+///
+/// Elsewhere f follows a power law (in the grid variable) between samples and the fine scan
+/// would find no bracket there. The result has the form of [`scan_brackets`] (samples in
+/// increasing grid order); with `stride = 1` it is identical to it. Like any scan it can miss
+/// a pair of roots narrower than the spacing it sampled at.
+///
+/// # Errors
+/// `InvalidConfig` for bad settings. Non-finite ends, or `log` with an end ≤ 0, give an
+/// empty scan (no samples), as in [`scan_brackets`].
+pub fn scan_adaptive<E, F: FnMut(f64) -> Result<f64, E>>(
+    mut f: F,
+    a: f64,
+    b: f64,
+    cfg: &ScanConfig,
+) -> Result<Scan<E>, SolveError<Infallible>> {
+    cfg.validate()?;
+    let n = cfg.points;
+    let mut scan = Scan {
+        brackets: Vec::new(),
+        samples: Vec::new(),
+    };
+    if !a.is_finite() || !b.is_finite() || (cfg.log && (a <= 0.0 || b <= 0.0)) {
+        return Ok(scan);
+    }
+    let (la, lb) = if cfg.log { (a.ln(), b.ln()) } else { (a, b) };
+    let grid = |i: usize| -> f64 {
+        if i == 0 {
+            a
+        } else if i == n - 1 {
+            b
+        } else {
+            let t = la + (lb - la) * (i as f64 / (n - 1) as f64);
+            if cfg.log { t.exp() } else { t }
+        }
+    };
+    let mut values: Vec<Option<Result<f64, E>>> = (0..n).map(|_| None).collect();
+    let mut finite: Vec<Option<f64>> = vec![None; n];
+    let mut evaluate = |i: usize, values: &mut Vec<Option<Result<f64, E>>>, finite: &mut Vec<Option<f64>>| {
+        let v = f(grid(i));
+        finite[i] = match &v {
+            Ok(y) if y.is_finite() => Some(*y),
+            _ => None,
+        };
+        values[i] = Some(v);
+    };
+    for i in (0..n).step_by(cfg.stride).chain(std::iter::once(n - 1)) {
+        if values[i].is_none() {
+            evaluate(i, &mut values, &mut finite);
+        }
+    }
+    // Each pass halves the flagged intervals; every pass adds a sample or ends the loop, so
+    // there are at most n passes.
+    loop {
+        let idx: Vec<usize> = (0..n).filter(|&i| values[i].is_some()).collect();
+        let m = idx.len();
+        let suspicious: Vec<bool> = (0..m)
+            .map(|k| {
+                let Some(y) = finite[idx[k]] else { return false };
+                let left = if k > 0 {
+                    finite[idx[k - 1]].map(|v| (idx[k - 1], v))
+                } else {
+                    None
+                };
+                let right = if k + 1 < m {
+                    finite[idx[k + 1]].map(|v| (idx[k + 1], v))
+                } else {
+                    None
+                };
+                let local_min = (left.is_some() || right.is_some())
+                    && left.is_none_or(|(_, l)| y.abs() <= l.abs())
+                    && right.is_none_or(|(_, r)| y.abs() <= r.abs());
+                let bend = match (left, right) {
+                    (Some((il, l)), Some((ir, r))) if l != 0.0 && r != 0.0 && y != 0.0 => {
+                        let (gl, gc, gr) = (l.abs().ln(), y.abs().ln(), r.abs().ln());
+                        let (hl, hr) = ((idx[k] - il) as f64, (ir - idx[k]) as f64);
+                        let slope_change = (gr - gc) / hr - (gc - gl) / hl;
+                        (slope_change * hl.max(hr)).abs() > cfg.bend
+                    }
+                    _ => false,
+                };
+                local_min || bend
+            })
+            .collect();
+        let mut added = false;
+        for k in 0..m.saturating_sub(1) {
+            let (i, j) = (idx[k], idx[k + 1]);
+            if j - i < 2 {
+                continue;
+            }
+            let refine = match (finite[i], finite[j]) {
+                (Some(y0), Some(y1)) => {
+                    y0 == 0.0 || y1 == 0.0 || (y0 > 0.0) != (y1 > 0.0) || suspicious[k] || suspicious[k + 1]
+                }
+                (Some(_), None) | (None, Some(_)) => true,
+                (None, None) => false,
+            };
+            if refine {
+                evaluate((i + j) / 2, &mut values, &mut finite);
+                added = true;
+            }
+        }
+        if !added {
+            break;
+        }
+    }
+    let mut prev: Option<(f64, f64)> = None;
+    for (i, v) in values.into_iter().enumerate() {
+        let Some(v) = v else { continue };
+        let x = grid(i);
+        match finite[i] {
+            Some(y) => {
+                if y == 0.0 {
+                    scan.brackets.push((x, x));
+                } else if let Some((xp, yp)) = prev
+                    && yp != 0.0
+                    && (yp > 0.0) != (y > 0.0)
+                {
+                    scan.brackets.push((xp, x));
+                }
+                prev = Some((x, y));
+            }
+            None => prev = None,
+        }
+        scan.samples.push((x, v));
+    }
+    Ok(scan)
+}
+
+/// A root polished by [`secant_polish`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Polished {
+    /// The last iterate.
+    pub x: f64,
+    /// f at the iterate before the last (the last iterate is not evaluated: the caller
+    /// evaluates it with whatever else it needs there).
+    pub f_previous: f64,
+    /// |last step|: the error estimate of `x` (superlinear convergence makes it an upper
+    /// bound once the iteration converges).
+    pub step: f64,
+    /// Evaluations of f done.
+    pub evaluations: usize,
+}
+
+/// Secant iteration on f from `x0` with a first slope estimate `slope` (e.g. the secant of a
+/// cheaper approximation of f across a bracket), confined to [lo, hi]: the polish of a root
+/// already located to a few digits, cheaper than a bracketing method when each evaluation
+/// is costly. Converged when the step is at most `x_tol + rel_tol·|x|` (`x_tol` of `cfg`;
+/// `rel_tol` the accuracy f itself is computed to); the converged iterate is returned
+/// unevaluated.
+///
+/// # Errors
+/// `InvalidConfig` for bad settings or a non-finite or zero `slope`; `LeftInterval` when an
+/// iterate leaves [lo, hi] or the secant is flat;
+/// `NotConverged` after `cfg.max_iterations` evaluations; `NonFinite`, `System` from f. Any
+/// of these means: fall back to a bracketing method.
+pub fn secant_polish<E, F: FnMut(f64) -> Result<f64, E>>(
+    mut f: F,
+    x0: f64,
+    slope: f64,
+    (lo, hi): (f64, f64),
+    rel_tol: f64,
+    cfg: &RootConfig,
+) -> Result<Polished, SolveError<E>> {
+    cfg.validate().map_err(SolveError::widen)?;
+    check(
+        slope.is_finite() && slope != 0.0,
+        "slope",
+        slope,
+        "finite, non-zero",
+    )
+    .map_err(SolveError::widen)?;
+    check(
+        rel_tol.is_finite() && rel_tol >= 0.0,
+        "rel_tol",
+        rel_tol,
+        "finite, >= 0",
+    )
+    .map_err(SolveError::widen)?;
+    check(
+        lo.is_finite() && hi.is_finite() && lo <= x0 && x0 <= hi,
+        "x0",
+        x0,
+        "inside [lo, hi], both finite",
+    )
+    .map_err(SolveError::widen)?;
+    let mut eval = |x: f64| -> Result<f64, SolveError<E>> {
+        let v = f(x).map_err(SolveError::System)?;
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(SolveError::NonFinite { x })
+        }
+    };
+    let (mut x, mut fx) = (x0, eval(x0)?);
+    let mut s = slope;
+    let mut evaluations = 1;
+    loop {
+        if fx == 0.0 {
+            return Ok(Polished {
+                x,
+                f_previous: fx,
+                step: 0.0,
+                evaluations,
+            });
+        }
+        let next = x - fx / s;
+        let step = (next - x).abs();
+        if !next.is_finite() || next < lo || next > hi {
+            return Err(SolveError::LeftInterval { x: next, lo, hi });
+        }
+        if step <= cfg.x_tol + rel_tol * next.abs() {
+            return Ok(Polished {
+                x: next,
+                f_previous: fx,
+                step,
+                evaluations,
+            });
+        }
+        if evaluations >= cfg.max_iterations {
+            return Err(SolveError::NotConverged {
+                iterations: evaluations,
+                residual: fx,
+            });
+        }
+        let fn_ = eval(next)?;
+        evaluations += 1;
+        if fn_ == fx {
+            return Err(SolveError::LeftInterval { x: next, lo, hi });
+        }
+        s = (fn_ - fx) / (next - x);
+        x = next;
+        fx = fn_;
+    }
 }

@@ -358,3 +358,149 @@ fn rk4_override_agrees() {
     // RK4 with step 0.01: global error O(h⁴) ~ 1e-8 relative; allow 1e-6.
     assert!((a.w_top - b.w_top).abs() < 1e-6 * a.w_top, "{a:?}\n{b:?}");
 }
+
+/// Fixed-step RK4 at h = 0.01 (§4.3's method) has a false root in the stiff cold column of
+/// the α = 0 scene (w_top ≈ 0.0166, relative energy residual −0.40): `solve` rejects it
+/// through the global energy balance and says why; a scan over the same range with
+/// Dormand–Prince finds no flow there at all.
+#[test]
+fn rk4_false_root_is_rejected_by_the_energy_balance() {
+    let mut scene = Scene::simple(0.9, 0.9, FRAC_PI_6, StatisticalVibration::default(), 13.5, 6.6);
+    scene.solver.w_top_min = 0.012;
+    scene.solver.w_top_max = 0.03;
+    scene.solver.scan_points = 8;
+    scene.solver.scan_stride = 1;
+    let (_, dp) = solve(&scene);
+    assert!(matches!(dp, Err(InclineError::NoSteadyState { .. })), "{dp:?}");
+    scene.solver.method = Some(MethodName::Rk4);
+    scene.solver.step = Some(0.01);
+    let (_, rk) = solve(&scene);
+    match rk {
+        Err(InclineError::NoSteadyState { .. }) => {}
+        other => panic!("{other:?}"),
+    }
+    // With the check relaxed the artefact comes back, with its residual on record.
+    scene.solver.energy_tolerance = 1.0;
+    let (_, rk) = solve(&scene);
+    let flows = rk.unwrap();
+    assert_eq!(flows.solutions.len(), 1);
+    let r = flows.solutions[0].root.energy_residual;
+    assert!(r < -0.1, "{r}");
+}
+
+/// `Model::holdup_residual` (the four-component core the scan and the root finder use) is
+/// the residual of the full shot bit for bit: the quadratures take no part in step control.
+#[test]
+fn core_residual_equals_the_full_shot() {
+    let scenes = [
+        Scene::simple(0.9, 0.9, FRAC_PI_6, normal(2.0, 3.0), 0.0, 5.0),
+        Scene::simple(0.9, 0.9, FRAC_PI_6, StatisticalVibration::default(), 13.5, 6.6),
+        Scene::simple(
+            0.9,
+            0.9,
+            std::f64::consts::FRAC_PI_3,
+            StatisticalVibration {
+                alpha: 2.0,
+                vt2: 1.5,
+                vn2: 1.5,
+                vtau2: 0.0,
+                zeta_deg: Some(180.0),
+                ..Default::default()
+            },
+            7.73,
+            6.77,
+        ),
+    ];
+    for s in &scenes {
+        let m = Model::new(s).unwrap();
+        let m_t = s.flow.m_t.unwrap();
+        for w in [1e-4, 0.05, 0.2, 0.7, 2.0] {
+            match (m.holdup_residual(w, m_t), m.residual_for_holdup(w, m_t)) {
+                (Ok(a), Ok((_, b))) => assert_eq!(a, b.residual, "w_top = {w}"),
+                (Err(a), Err(b)) => assert_eq!(a.to_string(), b.to_string()),
+                (a, b) => panic!("w_top = {w}: {a:?} vs {:?}", b.map(|x| x.1.residual)),
+            }
+        }
+    }
+}
+
+/// The adaptive scan at scan tolerances (the default) finds exactly the flows of the fine
+/// scan at the preset's tolerances (`scan_stride = 1`, `scan_rtol` = rtol, every point at
+/// full accuracy) on scenes with one and three flows, none, and a deep cold bed.
+#[test]
+fn adaptive_scan_finds_the_fine_scans_flows() {
+    let aniso = StatisticalVibration {
+        alpha: 1.0,
+        vt2: 1.5,
+        vn2: 1.5,
+        vtau2: 0.0,
+        b12: 0.75,
+        ..Default::default()
+    };
+    let scenes = [
+        Scene::simple(0.9, 0.9, FRAC_PI_6, StatisticalVibration::default(), 13.5, 6.5),
+        Scene::simple(0.9, 0.9, FRAC_PI_6, StatisticalVibration::default(), 13.5, 7.0),
+        Scene::simple(0.9, 0.9, FRAC_PI_6, StatisticalVibration::default(), 13.5, 7.7),
+        Scene::simple(0.9, 0.9, FRAC_PI_6, aniso, 0.0, 6.6),
+        Scene::simple(0.9, 0.9, FRAC_PI_6, aniso, 15.0, 6.6),
+        Scene::simple(0.9, 0.9, FRAC_PI_6, normal(2.0, 3.0), 0.0, 20.0),
+    ];
+    for s in &scenes {
+        let mut fine = s.clone();
+        fine.solver.scan_stride = 1;
+        fine.solver.scan_rtol = 1e-9;
+        let w = |sc: &Scene| -> Vec<f64> {
+            Model::new(sc)
+                .unwrap()
+                .solve()
+                .map(|f| f.solutions.iter().map(|x| x.scalars.w_top).collect())
+                .unwrap_or_default()
+        };
+        let (a, b) = (w(&fine), w(s));
+        assert_eq!(a.len(), b.len(), "{a:?} vs {b:?}");
+        // Both are roots to the preset's accuracy (rtol 1e-9 ⇒ w_top to ~1e-9 relative).
+        for (x, y) in a.iter().zip(&b) {
+            assert!((x / y - 1.0).abs() < 1e-8, "{a:?} vs {b:?}");
+        }
+    }
+}
+
+/// `solve_near` from a guess finds the flow `solve` finds (the same root to the preset's
+/// accuracy), each of the three at m_t = 6.6 from a guess next to it, and says why when it
+/// cannot.
+#[test]
+fn solve_near_finds_the_nearest_flow() {
+    let three = Scene::simple(0.9, 0.9, FRAC_PI_6, StatisticalVibration::default(), 13.5, 6.6);
+    let m = Model::new(&three).unwrap();
+    let all = m.solve().unwrap();
+    assert_eq!(all.solutions.len(), 3);
+    for (sol, guess) in all.solutions.iter().zip([0.1, 0.25, 0.6]) {
+        let near = m.solve_near(guess).unwrap();
+        let (a, b) = (sol.scalars.w_top, near.scalars.w_top);
+        // Both converge to the root of the same residual: to ~10·rtol (1e-9) relative.
+        assert!((a / b - 1.0).abs() < 1e-8, "{a} vs {b} from {guess}");
+        assert!((sol.scalars.m_dot / near.scalars.m_dot - 1.0).abs() < 1e-7);
+        assert!(near.root.energy_residual.abs() < 1e-6);
+    }
+    assert!(matches!(
+        m.solve_near(100.0),
+        Err(InclineError::OutOfRange { key: "w_guess", .. })
+    ));
+    assert!(matches!(
+        m.solve_near(f64::NAN),
+        Err(InclineError::OutOfRange { .. })
+    ));
+    // No steady flow at m_t = 25 (Fig 4.8's hold-up never reaches it).
+    let none = Scene::simple(0.9, 0.9, FRAC_PI_6, StatisticalVibration::default(), 13.5, 25.0);
+    assert!(matches!(
+        Model::new(&none).unwrap().solve_near(0.3),
+        Err(InclineError::NoSteadyState { .. })
+    ));
+    let mut top = three.clone();
+    top.flow.m_t = None;
+    top.flow.w_top = Some(0.3);
+    assert!(matches!(
+        Model::new(&top).unwrap().solve_near(0.3),
+        Err(InclineError::OutOfRange { key: "flow.m_t", .. })
+    ));
+}

@@ -41,6 +41,13 @@ fn out_of_range_values_name_their_key() {
         ("solver.rtol", Box::new(|s| s.solver.rtol = Some(0.0))),
         ("solver.w_top_max", Box::new(|s| s.solver.w_top_max = 1e-7)),
         ("solver.scan_points", Box::new(|s| s.solver.scan_points = 1)),
+        ("solver.scan_stride", Box::new(|s| s.solver.scan_stride = 0)),
+        ("solver.scan_rtol", Box::new(|s| s.solver.scan_rtol = 0.1)),
+        ("solver.scan_rtol", Box::new(|s| s.solver.scan_rtol = f64::NAN)),
+        (
+            "solver.energy_tolerance",
+            Box::new(|s| s.solver.energy_tolerance = 0.0),
+        ),
         ("profile.points", Box::new(|s| s.profile.points = 0)),
         ("flow.m_t, flow.w_top", Box::new(|s| s.flow.w_top = Some(1.0))),
         ("flow.m_t, flow.w_top", Box::new(|s| s.flow.m_t = None)),

@@ -163,3 +163,43 @@ fn eq_6_29_rederived_dissipation_enters_with_plus() {
         "(6.29): corrected largest |err|/tol = {worst:.3}; printed smallest |err|/tol = {min_printed_gap:.3e}; largest |err| = {max_abs:.2e}, printed smallest |err| = {min_gap_abs:.2e}"
     );
 }
+
+/// `column_slopes` is the separate relations fused: identical results on a grid from the
+/// dilute limit to next to packing, both stress ratios, and the same typed errors.
+#[test]
+fn column_slopes_equal_the_separate_relations() {
+    use kinetic::{JenkinsRichman, KineticError, Restitution};
+    let jr = JenkinsRichman::default();
+    let e = Restitution::new(0.9).unwrap();
+    for nu in [0.0, 1e-9, 1e-3, 0.1, 0.3, 0.5, 0.6, 0.649, 0.65 * (1.0 - 1e-10)] {
+        let co = jr.eval(nu).unwrap();
+        for (w, h, c, r) in [
+            (1e-3, 0.0, 1.0, 0.0),
+            (0.7, -0.12, 0.97, 0.24),
+            (5.0, 3.0, 0.5, 1.0),
+        ] {
+            let s = co.column_slopes(w, h, c, e, r).unwrap();
+            assert_eq!(s.dnu_dy, co.dnu_dy(w, h, c).unwrap());
+            assert_eq!(s.dh_dy, co.dh_dy(w, h, c, e, r).unwrap());
+            assert_eq!(s.du_dy, co.du_dy(w, r).unwrap());
+            assert_eq!(s.dissipation, co.dissipation(w, e).unwrap());
+            assert_eq!(s.pressure, co.pressure(w).unwrap());
+        }
+    }
+    let co = jr.eval(0.3).unwrap();
+    for (w, h, c, r, name) in [
+        (0.0, 0.0, 1.0, 0.0, "w"),
+        (1.0, f64::NAN, 1.0, 0.0, "H"),
+        (1.0, 0.0, 1.5, 0.0, "cos_phi"),
+        (1.0, 0.0, 1.0, f64::INFINITY, "stress_ratio"),
+    ] {
+        match co.column_slopes(w, h, c, e, r) {
+            Err(KineticError::OutOfRange { name: n, .. }) => assert_eq!(n, name),
+            other => panic!("{other:?}"),
+        }
+    }
+    assert!(matches!(
+        co.column_slopes(1e-200, 1e200, 1.0, e, 0.0),
+        Err(KineticError::Overflow { .. })
+    ));
+}

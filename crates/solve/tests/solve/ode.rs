@@ -319,3 +319,66 @@ fn every_error_variant() {
         Err(SolveError::InvalidConfig { name: "x_end", .. })
     ));
 }
+
+/// y' = −y + sin x, y(0) = 1, with the quadrature q' = y² appended (weight 0).
+struct WithQuadrature;
+impl OdeSystem<2> for WithQuadrature {
+    type Error = Infallible;
+    fn rhs(&self, x: f64, y: &[f64; 2]) -> Result<[f64; 2], Infallible> {
+        Ok([-y[0] + x.sin(), y[0] * y[0]])
+    }
+    fn error_weights(&self) -> [f64; 2] {
+        [1.0, 0.0]
+    }
+}
+
+/// A zero error weight takes the quadrature out of step-size control: the controlled
+/// component's trajectory is bit for bit that of the system without it, and the quadrature
+/// is still accurate to the tolerance (exact ∫y² against a tight reference run).
+#[test]
+fn zero_weight_quadrature_follows_the_core_steps() {
+    let core = F(|x: f64, y: &[f64; 1]| [-y[0] + x.sin()]);
+    let cfg = dp(1e-9, 1e-9);
+    let a = integrate(&WithQuadrature, 0.0, [1.0, 0.0], 5.0, &cfg, None).unwrap();
+    let b = integrate(&core, 0.0, [1.0], 5.0, &cfg, None).unwrap();
+    assert_eq!(a.xs, b.xs);
+    for (ya, yb) in a.ys.iter().zip(&b.ys) {
+        assert_eq!(ya[0], yb[0]);
+    }
+    let full = F(|x: f64, y: &[f64; 2]| [-y[0] + x.sin(), y[0] * y[0]]);
+    let reference = integrate(&full, 0.0, [1.0, 0.0], 5.0, &dp(1e-13, 1e-13), None).unwrap();
+    let q = a.ys.last().unwrap()[1];
+    let q_ref = reference.ys.last().unwrap()[1];
+    // Rule: K_DP·(rtol·|q| + atol), as for a controlled component.
+    assert!(
+        (q - q_ref).abs() <= K_DP * (1e-9 * q_ref.abs() + 1e-9),
+        "{q} vs {q_ref}"
+    );
+}
+
+/// integrate_to_end takes the same steps and ends on the same state bit for bit (with and
+/// without an event), stores only the ends, and `at` answers only there.
+#[test]
+fn integrate_to_end_matches_integrate() {
+    use solve::ode::integrate_to_end;
+    let sys = F(|_x: f64, y: &[f64; 2]| [y[1], -y[0]]);
+    let ev = |_x: f64, y: &[f64; 2]| y[0] + 0.5;
+    for (cfg, event) in [
+        (dp(1e-9, 1e-12), None),
+        (dp(1e-6, 1e-9), Some(&ev as &dyn Fn(f64, &[f64; 2]) -> f64)),
+        (rk4(0.01), None),
+        (rk4(0.01), Some(&ev as &dyn Fn(f64, &[f64; 2]) -> f64)),
+    ] {
+        let a = integrate(&sys, 0.0, [1.0, 0.0], 10.0, &cfg, event).unwrap();
+        let b = integrate_to_end(&sys, 0.0, [1.0, 0.0], 10.0, &cfg, event).unwrap();
+        assert_eq!(a.xs.last(), b.xs.last());
+        assert_eq!(a.ys.last(), b.ys.last());
+        assert_eq!(a.event, b.event);
+        assert_eq!(a.info.steps, b.info.steps);
+        assert_eq!(b.xs.len(), 2);
+        let (x0, x1) = (b.xs[0], b.xs[1]);
+        assert_eq!(b.at(x0), Some([1.0, 0.0]));
+        assert_eq!(b.at(x1), b.ys.last().copied());
+        assert_eq!(b.at(0.5 * (x0 + x1)), None);
+    }
+}

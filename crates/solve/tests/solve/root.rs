@@ -166,3 +166,183 @@ fn scan_finds_every_root_of_a_cubic() {
     );
     assert_eq!(scan_brackets(ok(|x| x), -1.0, 1.0, 0, false).samples.len(), 2);
 }
+
+mod adaptive {
+    use super::ok;
+    use solve::SolveError;
+    use solve::root::{
+        RootConfig, ScanConfig, find_root, find_root_from, scan_adaptive, scan_brackets, secant_polish,
+    };
+    use std::cell::Cell;
+
+    fn cfg(points: usize, stride: usize, log: bool) -> ScanConfig {
+        ScanConfig {
+            points,
+            stride,
+            log,
+            bend: 0.5,
+        }
+    }
+
+    /// stride 1 is the plain scan: the same samples and brackets.
+    #[test]
+    fn stride_one_is_the_fine_scan() {
+        let f = |x: f64| (x - 0.3) * (x + 1.1) * (x - 2.05);
+        let fine = scan_brackets(ok(f), -2.0, 3.0, 41, false);
+        let ad = scan_adaptive(ok(f), -2.0, 3.0, &cfg(41, 1, false)).unwrap();
+        assert_eq!(fine.brackets, ad.brackets);
+        let xs = |s: &solve::root::Scan<std::convert::Infallible>| {
+            s.samples.iter().map(|p| p.0).collect::<Vec<_>>()
+        };
+        assert_eq!(xs(&fine), xs(&ad));
+    }
+
+    /// A residual shaped like the incline's (≈ c/w for small w, three roots within a factor
+    /// of 5 near w = 0.1–0.5, vanishing from below at large w) on the incline's log grid: the
+    /// adaptive scan finds the fine scan's brackets, exactly, with far fewer evaluations.
+    #[test]
+    fn finds_the_fine_brackets_of_a_power_law_with_three_close_roots() {
+        let f = |w: f64| -(w - 0.112) * (w - 0.247) * (w - 0.536) / (w * w * w * w * (1.0 + w));
+        let fine = scan_brackets(ok(f), 1e-6, 20.0, 72, true);
+        assert_eq!(fine.brackets.len(), 3);
+        let n = Cell::new(0);
+        let counted = |w: f64| {
+            n.set(n.get() + 1);
+            Ok::<f64, std::convert::Infallible>(f(w))
+        };
+        let ad = scan_adaptive(counted, 1e-6, 20.0, &cfg(72, 8, true)).unwrap();
+        assert_eq!(ad.brackets, fine.brackets);
+        assert_eq!(n.get(), ad.samples.len());
+        println!("adaptive: {} of 72 evaluations", n.get());
+        assert!(n.get() <= 36, "{} evaluations", n.get());
+    }
+
+    /// The fine scan finds brackets next to the edge of the domain (f fails beyond x = 4.3);
+    /// the adaptive scan refines that edge down to the fine spacing and finds them too.
+    #[test]
+    fn refines_the_edge_of_the_domain() {
+        let f = |x: f64| if x > 4.3 { Err("no column") } else { Ok(x - 4.2) };
+        let fine = scan_brackets(f, 0.0, 10.0, 101, false);
+        let ad = scan_adaptive(f, 0.0, 10.0, &cfg(101, 16, false)).unwrap();
+        assert_eq!(fine.brackets, ad.brackets);
+        assert_eq!(ad.brackets.len(), 1);
+        assert!(
+            ad.samples
+                .iter()
+                .any(|(x, r)| (*x - 4.3).abs() < 1e-12 && r.is_ok())
+        );
+    }
+
+    /// A pair of roots without a sign change at the coarse points is found through the local
+    /// minimum of |f| next to it.
+    #[test]
+    fn finds_a_hidden_pair_next_to_a_local_minimum() {
+        let f = |x: f64| (x - 5.05) * (x - 5.35) + 0.01 * (x - 5.2) * (x - 5.2) * (x - 5.2) * (x - 5.2);
+        let fine = scan_brackets(ok(f), 0.0, 10.0, 101, false);
+        assert_eq!(fine.brackets.len(), 2);
+        let ad = scan_adaptive(ok(f), 0.0, 10.0, &cfg(101, 16, false)).unwrap();
+        assert_eq!(ad.brackets, fine.brackets);
+    }
+
+    #[test]
+    fn bad_settings_are_typed_errors() {
+        for (c, name) in [
+            (cfg(1, 1, false), "points"),
+            (cfg(10, 0, false), "stride"),
+            (
+                ScanConfig {
+                    bend: f64::NAN,
+                    ..cfg(10, 2, false)
+                },
+                "bend",
+            ),
+        ] {
+            match scan_adaptive(ok(|x| x), 0.0, 1.0, &c) {
+                Err(SolveError::InvalidConfig { name: n, .. }) => assert_eq!(n, name),
+                other => panic!("{other:?}"),
+            }
+        }
+        // Non-finite ends or a log scan through 0: an empty scan, as scan_brackets.
+        assert!(
+            scan_adaptive(ok(|x| x), -1.0, 1.0, &cfg(10, 2, true))
+                .unwrap()
+                .samples
+                .is_empty()
+        );
+        assert!(
+            scan_adaptive(ok(|x| x), f64::NAN, 1.0, &cfg(10, 2, false))
+                .unwrap()
+                .samples
+                .is_empty()
+        );
+        // A stride beyond the grid starts from the two ends.
+        let s = scan_adaptive(ok(|x| x - 0.5), 0.0, 1.0, &cfg(10, 100, false)).unwrap();
+        assert_eq!(s.brackets.len(), 1);
+    }
+
+    /// find_root_from uses the given end values (no evaluation spent on them) and agrees
+    /// with find_root.
+    #[test]
+    fn find_root_from_known_ends() {
+        let n = Cell::new(0);
+        let f = |x: f64| {
+            n.set(n.get() + 1);
+            Ok::<f64, std::convert::Infallible>(x.cos())
+        };
+        let c = RootConfig::default();
+        let a = find_root_from(f, (1.0, 1f64.cos()), (2.0, 2f64.cos()), &c).unwrap();
+        assert_eq!(n.get(), a.iterations);
+        let b = find_root(ok(f64::cos), 1.0, 2.0, &c).unwrap();
+        assert_eq!(a.x, b.x);
+        assert!(matches!(
+            find_root_from(ok(f64::cos), (1.0, 1.0), (2.0, 2.0), &c),
+            Err(SolveError::NoBracket { .. })
+        ));
+        assert!(matches!(
+            find_root_from(ok(f64::cos), (1.0, f64::NAN), (2.0, -1.0), &c),
+            Err(SolveError::InvalidConfig { .. })
+        ));
+    }
+
+    /// The polish converges superlinearly from a root known to 1e-4 with a slope 30 % off:
+    /// the returned iterate is within its own step of the root, in a handful of evaluations.
+    #[test]
+    fn secant_polish_converges_and_reports_its_step() {
+        let root = 0.686_300_791_5;
+        let f = |x: f64| Ok::<f64, std::convert::Infallible>((-(x - root) * 3.0).exp_m1() * (1.0 + x * x));
+        let c = RootConfig::default();
+        let p = secant_polish(
+            f,
+            root * (1.0 + 1e-4),
+            -3.0 * 1.3 * (1.0 + root * root),
+            (0.5, 0.9),
+            1e-12,
+            &c,
+        )
+        .unwrap();
+        assert!(
+            (p.x - root).abs() <= p.step.max(4.0 * f64::EPSILON),
+            "{} {:e}",
+            p.x,
+            p.step
+        );
+        assert!(p.evaluations <= 5, "{} evaluations", p.evaluations);
+        // Out of the interval: LeftInterval; bad slope: InvalidConfig; budget: NotConverged.
+        assert!(matches!(
+            secant_polish(f, 0.89, 1e-3, (0.5, 0.9), 1e-12, &c),
+            Err(SolveError::LeftInterval { .. })
+        ));
+        assert!(matches!(
+            secant_polish(f, 0.7, 0.0, (0.5, 0.9), 1e-12, &c),
+            Err(SolveError::InvalidConfig { name: "slope", .. })
+        ));
+        let one = RootConfig {
+            max_iterations: 1,
+            ..c
+        };
+        assert!(matches!(
+            secant_polish(f, 0.7, -3.0, (0.5, 0.9), 1e-12, &one),
+            Err(SolveError::NotConverged { .. })
+        ));
+    }
+}

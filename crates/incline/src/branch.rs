@@ -1,0 +1,1039 @@
+//! Branches of steady flows followed through folds (pseudo-arclength continuation).
+//!
+//! # Steady flows at fixed scene: the branch in (ln w_top, m_t)
+//! For a scene (φ, θ, e, e_w, vibration) the shooting of §4.3 defines the residual
+//! r(w_top, m_t) = H − w'_(4.22)/w at the depth where the hold-up (4.23) reaches m_t, with the
+//! slip from (4.20) ([`Model::residual_for_holdup`]). Its zero set is one curve in the
+//! (ln w_top, m_t) plane: the curve m_t(w_top) of Fig. 4.8. [`trace_holdup_branch`] follows it
+//! by `solve::continuation::follow` in both directions from one flow until it leaves the box
+//! of free-surface temperatures, through the folds where dm_t/dw_top = 0 (refined to the
+//! corrector tolerance), and [`HoldupBranch::flows_at`] returns every steady flow at a hold-up
+//! as the intersections of the traced branch with m = m_t, each refined by Brent on w_top at
+//! that m_t — an independent route to the scan of [`Model::solve`], which can miss two roots
+//! closer together than its scan spacing but needs no continuation.
+//!
+//! # The edges of the steady range in φ: the branch in (ln m, φ)
+//! At a fixed free-surface temperature the bases of the prescribed-w_top procedure (§4.5) are
+//! the zeros of the same residual in (ln m, φ), m the hold-up at the base: r(m, φ) with the
+//! scene rebuilt at each φ. [`follow_phi_branch`] follows them; [`existence_edge`] follows
+//! them toward smaller φ to the first fold. In our model the lower existence edge of the cold
+//! flows (Figs 4.6, 4.7) is such a fold: the dense base and a base inside the free-surface
+//! layer (ν_top = 10⁻⁶) approach and annihilate. The upper edge φ_max is not a fold: the base
+//! of the cold flow moves to infinite depth (its residual tends to zero from one side along a
+//! dilute tail) as φ → φ_max, so it is an asymptote of the branch (docs/parts/continuation.md).
+
+use std::collections::HashMap;
+use std::convert::Infallible;
+
+use solve::SolveError;
+use solve::continuation::{Branch, ContinuationConfig, StopReason, follow};
+use solve::root::{RootConfig, find_root};
+
+use crate::scene::Target;
+use crate::{InclineError, Model, Scene};
+
+/// Why a branch could not be traced or used.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum BranchError {
+    /// The model failed (invalid scene, or the residual failed at the start).
+    #[error(transparent)]
+    Model(#[from] InclineError),
+    /// A continuation setting or input outside its allowed range.
+    #[error("continuation setting `{name}` = {value} is outside the allowed range {range}")]
+    OutOfRange {
+        /// The setting.
+        name: &'static str,
+        /// The rejected value.
+        value: f64,
+        /// The allowed range.
+        range: &'static str,
+    },
+    /// No steady flow to start the branch from: the prescribed-w_top procedure found no base.
+    #[error("no steady flow to start the branch at w_top = {w_top}: {source}")]
+    NoStart {
+        /// The free-surface temperature tried.
+        w_top: f64,
+        /// What the procedure reported.
+        #[source]
+        source: InclineError,
+    },
+    /// The start could not be corrected onto the branch.
+    #[error(
+        "the start ({x_name} = {x}, {p_name} = {p}) is not on or near the branch: residual {residual} after {iterations} corrector iterations"
+    )]
+    StartNotOnBranch {
+        /// Name of the unknown.
+        x_name: &'static str,
+        /// Its value at the start.
+        x: f64,
+        /// Name of the parameter.
+        p_name: &'static str,
+        /// Its value at the start.
+        p: f64,
+        /// Corrector iterations.
+        iterations: usize,
+        /// Last residual.
+        residual: f64,
+    },
+    /// The branch left the box before what was asked for (a fold, or the other end of the box).
+    #[error("the branch left the box at {x_name} = {x}, {p_name} = {p} before {wanted}")]
+    LeftRange {
+        /// Name of the unknown.
+        x_name: &'static str,
+        /// Its value on the branch outside the box.
+        x: f64,
+        /// Name of the parameter.
+        p_name: &'static str,
+        /// Its value.
+        p: f64,
+        /// What was being looked for.
+        wanted: &'static str,
+    },
+    /// The corrector failed at the smallest step: the branch cannot be continued.
+    #[error(
+        "the corrector failed near {x_name} = {x}, {p_name} = {p} at the smallest step: residual {residual} after {iterations} iterations"
+    )]
+    CorrectorFailed {
+        /// Name of the unknown.
+        x_name: &'static str,
+        /// Its value at the predicted point.
+        x: f64,
+        /// Name of the parameter.
+        p_name: &'static str,
+        /// Its value.
+        p: f64,
+        /// Iterations of the last attempt.
+        iterations: usize,
+        /// Its last residual.
+        residual: f64,
+    },
+    /// The residual failed (integration, packing, hold-up not reached) near a point of the
+    /// branch, even at the smallest step.
+    #[error("the residual failed near {x_name} = {x}, {p_name} = {p}")]
+    ResidualFailed {
+        /// Name of the unknown.
+        x_name: &'static str,
+        /// Its value.
+        x: f64,
+        /// Name of the parameter.
+        p_name: &'static str,
+        /// Its value.
+        p: f64,
+        /// The last model error met there, if the residual returned one (None: non-finite).
+        #[source]
+        source: Option<InclineError>,
+    },
+    /// The point budget ran out.
+    #[error("the branch reached its bound of {points} points before {wanted}")]
+    MaxPoints {
+        /// Points traced.
+        points: usize,
+        /// What was being looked for.
+        wanted: &'static str,
+    },
+    /// The branch closed on itself before what was asked for.
+    #[error("the branch is a closed curve without {wanted}")]
+    Closed {
+        /// What was being looked for.
+        wanted: &'static str,
+    },
+    /// A crossing of the branch with m = m_t could not be refined at that m_t.
+    #[error("the crossing of m_t = {m_t} between w_top = {w_a} and {w_b} could not be refined: {source}")]
+    Crossing {
+        /// The hold-up.
+        m_t: f64,
+        /// One end of the bracket in w_top.
+        w_a: f64,
+        /// The other end.
+        w_b: f64,
+        /// The root finder's error.
+        #[source]
+        source: Box<SolveError<InclineError>>,
+    },
+}
+
+impl From<SolveError<Infallible>> for BranchError {
+    fn from(e: SolveError<Infallible>) -> Self {
+        match e {
+            SolveError::InvalidConfig { name, value, range } => {
+                BranchError::OutOfRange { name, value, range }
+            }
+            other => BranchError::Model(InclineError::SolverConfig(other)),
+        }
+    }
+}
+
+/// Whether the parameter has a minimum or a maximum along the branch at a fold.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FoldKind {
+    /// Local minimum of the parameter (the branch turns back toward larger values).
+    Minimum,
+    /// Local maximum.
+    Maximum,
+}
+
+/// How one end of a traced branch ended, in physical coordinates (x: w_top or the hold-up m;
+/// p: m_t or φ in degrees).
+#[derive(Debug, Clone, PartialEq)]
+pub enum BranchEnd {
+    /// The branch left the box at (x, p) (the point is outside and not kept).
+    LeftBox {
+        /// Unknown.
+        x: f64,
+        /// Parameter.
+        p: f64,
+    },
+    /// The corrector failed at the smallest step from the predicted point (x, p).
+    CorrectorFailed {
+        /// Unknown.
+        x: f64,
+        /// Parameter.
+        p: f64,
+        /// Iterations of the last attempt.
+        iterations: usize,
+        /// Its last residual.
+        residual: f64,
+    },
+    /// The residual failed near (x, p).
+    ResidualFailed {
+        /// Unknown.
+        x: f64,
+        /// Parameter.
+        p: f64,
+        /// The last model error met (None: a non-finite residual).
+        error: Option<InclineError>,
+    },
+    /// The point budget ran out.
+    MaxPoints,
+    /// The branch returned to its start.
+    Closed,
+    /// Tracing stopped after the first fold, as asked ([`PhiBranchConfig::stop_at_first_fold`]).
+    FoldReached,
+}
+
+impl BranchEnd {
+    /// The typed error of an end that is not a wanted one.
+    fn into_error(
+        self,
+        names: (&'static str, &'static str),
+        points: usize,
+        wanted: &'static str,
+    ) -> BranchError {
+        let (x_name, p_name) = names;
+        match self {
+            BranchEnd::LeftBox { x, p } => BranchError::LeftRange {
+                x_name,
+                x,
+                p_name,
+                p,
+                wanted,
+            },
+            BranchEnd::CorrectorFailed {
+                x,
+                p,
+                iterations,
+                residual,
+            } => BranchError::CorrectorFailed {
+                x_name,
+                x,
+                p_name,
+                p,
+                iterations,
+                residual,
+            },
+            BranchEnd::ResidualFailed { x, p, error } => BranchError::ResidualFailed {
+                x_name,
+                x,
+                p_name,
+                p,
+                source: error,
+            },
+            BranchEnd::MaxPoints | BranchEnd::FoldReached => BranchError::MaxPoints { points, wanted },
+            BranchEnd::Closed => BranchError::Closed { wanted },
+        }
+    }
+}
+
+/// The residual in continuation coordinates, caching every value it computes (branch points
+/// then carry their residual without another shot) and the last model error.
+struct Probe<F> {
+    f: F,
+    cache: HashMap<(u64, u64), f64>,
+    last_error: Option<InclineError>,
+}
+
+impl<F: FnMut(f64, f64) -> Result<f64, InclineError>> Probe<F> {
+    fn new(f: F) -> Self {
+        Probe {
+            f,
+            cache: HashMap::new(),
+            last_error: None,
+        }
+    }
+
+    fn eval(&mut self, x: f64, p: f64) -> Result<f64, InclineError> {
+        match (self.f)(x, p) {
+            Ok(v) => {
+                self.cache.insert((x.to_bits(), p.to_bits()), v);
+                Ok(v)
+            }
+            Err(e) => {
+                self.last_error = Some(e.clone());
+                Err(e)
+            }
+        }
+    }
+
+    /// The cached residual at a point, else a fresh evaluation (NaN if it fails).
+    fn value(&mut self, x: f64, p: f64) -> f64 {
+        match self.cache.get(&(x.to_bits(), p.to_bits())) {
+            Some(v) => *v,
+            None => self.eval(x, p).unwrap_or(f64::NAN),
+        }
+    }
+
+    /// `follow` on this residual, its errors typed.
+    fn follow(
+        &mut self,
+        start: (f64, f64),
+        cfg: &ContinuationConfig,
+        names: (&'static str, &'static str),
+        to_phys: fn(f64, f64) -> (f64, f64),
+    ) -> Result<Branch, BranchError> {
+        follow(|x, p| self.eval(x, p), start, cfg).map_err(|e| {
+            let (x, p) = to_phys(start.0, start.1);
+            match e {
+                SolveError::System(inner) => BranchError::Model(inner),
+                SolveError::InvalidConfig { name, value, range } => {
+                    BranchError::OutOfRange { name, value, range }
+                }
+                SolveError::NotConverged { iterations, residual } => BranchError::StartNotOnBranch {
+                    x_name: names.0,
+                    x,
+                    p_name: names.1,
+                    p,
+                    iterations,
+                    residual,
+                },
+                _ => BranchError::StartNotOnBranch {
+                    x_name: names.0,
+                    x,
+                    p_name: names.1,
+                    p,
+                    iterations: 0,
+                    residual: f64::NAN,
+                },
+            }
+        })
+    }
+
+    fn end(&mut self, stop: StopReason, to_phys: fn(f64, f64) -> (f64, f64)) -> BranchEnd {
+        match stop {
+            StopReason::MaxPoints => BranchEnd::MaxPoints,
+            StopReason::Closed => BranchEnd::Closed,
+            StopReason::LeftBox { x, p } => {
+                let (x, p) = to_phys(x, p);
+                BranchEnd::LeftBox { x, p }
+            }
+            StopReason::CorrectorFailed {
+                x,
+                p,
+                iterations,
+                residual,
+            } => {
+                let (x, p) = to_phys(x, p);
+                BranchEnd::CorrectorFailed {
+                    x,
+                    p,
+                    iterations,
+                    residual,
+                }
+            }
+            StopReason::SystemFailed { x, p } => {
+                let (x, p) = to_phys(x, p);
+                BranchEnd::ResidualFailed {
+                    x,
+                    p,
+                    error: self.last_error.take(),
+                }
+            }
+        }
+    }
+}
+
+/// The kind of the fold at (x, p) from the branch point nearest to it with a different p.
+fn fold_kind(points: &[(f64, f64)], fold: (f64, f64)) -> FoldKind {
+    let nearest = points.iter().filter(|q| q.1 != fold.1).min_by(|a, b| {
+        let da = (a.0 - fold.0).hypot(a.1 - fold.1);
+        let db = (b.0 - fold.0).hypot(b.1 - fold.1);
+        da.total_cmp(&db)
+    });
+    match nearest {
+        Some(q) if q.1 > fold.1 => FoldKind::Minimum,
+        _ => FoldKind::Maximum,
+    }
+}
+
+/// A point of the branch of steady flows in (w_top, m_t).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BranchPoint {
+    /// Free-surface temperature.
+    pub w_top: f64,
+    /// Hold-up (4.23).
+    pub m_t: f64,
+    /// The shooting residual H − w'_(4.22)/w there (zero to the corrector tolerance).
+    pub residual: f64,
+}
+
+/// A fold of the branch of steady flows: a turning point of m_t(w_top).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Fold {
+    /// Free-surface temperature at the fold.
+    pub w_top: f64,
+    /// The hold-up at the fold: the bound of a range of m_t with one more pair of flows.
+    pub m_t: f64,
+    /// Minimum or maximum of m_t along the branch.
+    pub kind: FoldKind,
+}
+
+/// Settings of [`trace_holdup_branch`]. The continuation runs in x = ln w_top, p = m_t.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HoldupBranchConfig {
+    /// Steps, corrector and point budget of `follow` (its box and direction are set from the
+    /// fields below; both directions are followed).
+    pub continuation: ContinuationConfig,
+    /// Box in w_top, 0 < lo < hi < ∞: the branch is traced until it leaves it at both ends.
+    pub w_range: (f64, f64),
+    /// Box in m_t, 0 ≤ lo < hi.
+    pub m_range: (f64, f64),
+    /// Free-surface temperature of the first flow (inside `w_range`): the shallowest base of
+    /// the prescribed-w_top procedure there with m_t in `m_range`.
+    pub w_start: f64,
+    /// Folds whose excursion in m_t to the neighbouring fold or branch end is at most
+    /// `fold_tol·max(1, |m_t|)` are dropped as integration noise (on the plateau
+    /// w_top < 1e-5 of Fig. 4.8 m_t(w_top) wiggles by ~4e-6 at the ODE rtol 1e-9; physical
+    /// folds there have excursions ~1). ≥ 0.
+    pub fold_tol: f64,
+}
+
+/// Continuation settings for the shooting residual: arclength steps 0.05 / 1e-6 / 1 in
+/// (ln w_top, m_t) units, at most 2 000 points, secant corrector to 1e-8·max(1, |x|, |p|) in at
+/// most 30 iterations (the residual is computed to the ODE rtol 1e-9, so a tighter corrector
+/// would chase integration noise; the folds' m_t moved by < 1e-11 between 1e-7 and 1e-9),
+/// central differences with h = 1e-5·max(1, |x|). The largest step 1 keeps the ~16 units of
+/// arclength of Fig. 4.8's branch to ~60–90 points (tangents turn ≤ 30° per step).
+fn branch_continuation() -> ContinuationConfig {
+    ContinuationConfig {
+        ds: 0.05,
+        ds_min: 1e-6,
+        ds_max: 1.0,
+        max_points: 2000,
+        corrector: RootConfig {
+            x_tol: 1e-8,
+            f_tol: 0.0,
+            max_iterations: 30,
+        },
+        fd_step: 1e-5,
+        ..ContinuationConfig::default()
+    }
+}
+
+impl HoldupBranchConfig {
+    /// The model's w_top scan range (`solver.w_top_min`, `solver.w_top_max`, as
+    /// [`Model::solve`] scans), m_t in [0, `flow.m_max`], the start at the scene's prescribed
+    /// w_top or else the geometric middle of the range, fold_tol 1e-5, and the continuation
+    /// settings: arclength steps (first, smallest, largest) 0.05 / 1e-6 / 1 in (ln w_top, m_t)
+    /// units, at most 2 000 points, a secant corrector to 1e-8·max(1, |x|, |p|) in at most 30
+    /// iterations, central differences with h = 1e-5·max(1, |x|).
+    pub fn for_model(model: &Model) -> Self {
+        let (a, b) = model.solver_record().w_range;
+        let w_start = match model.target() {
+            Target::TopTemperature { w_top, .. } if w_top >= a && w_top <= b => w_top,
+            _ => (a * b).sqrt(),
+        };
+        HoldupBranchConfig {
+            continuation: branch_continuation(),
+            w_range: (a, b),
+            m_range: (0.0, model.scene().flow.m_max),
+            w_start,
+            fold_tol: 1e-5,
+        }
+    }
+
+    /// `OutOfRange` naming the first bad setting.
+    ///
+    /// # Errors
+    /// [`BranchError::OutOfRange`].
+    pub fn validate(&self) -> Result<(), BranchError> {
+        let (a, b) = self.w_range;
+        if !(a.is_finite() && b.is_finite() && a > 0.0 && a < b) {
+            return Err(BranchError::OutOfRange {
+                name: "w_range",
+                value: a,
+                range: "0 < lo < hi < inf",
+            });
+        }
+        let (c, d) = self.m_range;
+        if !(c.is_finite() && d.is_finite() && c >= 0.0 && c < d) {
+            return Err(BranchError::OutOfRange {
+                name: "m_range",
+                value: c,
+                range: "0 <= lo < hi < inf",
+            });
+        }
+        if !(self.w_start >= a && self.w_start <= b) {
+            return Err(BranchError::OutOfRange {
+                name: "w_start",
+                value: self.w_start,
+                range: "inside w_range",
+            });
+        }
+        if !(self.fold_tol.is_finite() && self.fold_tol >= 0.0) {
+            return Err(BranchError::OutOfRange {
+                name: "fold_tol",
+                value: self.fold_tol,
+                range: "finite, >= 0",
+            });
+        }
+        self.continuation.validate()?;
+        Ok(())
+    }
+}
+
+/// Drops folds whose excursion in p to a neighbouring fold or end (`ends`, the p of the
+/// first and last point) is at most `tol·max(1, |p|)`: pairs of neighbouring folds together,
+/// a fold next to an end alone, smallest excursion first.
+fn drop_noise_folds(folds: &mut Vec<(f64, f64)>, ends: (f64, f64), tol: f64) {
+    while !folds.is_empty() {
+        let n = folds.len();
+        // The p of [end, folds…, end]; gap k lies between entries k and k + 1 and touches a fold.
+        let p_at = |k: usize| match k {
+            0 => ends.0,
+            k if k == n + 1 => ends.1,
+            k => folds[k - 1].1,
+        };
+        let Some((k, gap)) = (0..=n)
+            .map(|k| (k, (p_at(k + 1) - p_at(k)).abs()))
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+        else {
+            return;
+        };
+        if gap > tol * p_at(k).abs().max(1.0) {
+            return;
+        }
+        if k == 0 {
+            folds.remove(0);
+        } else if k == n {
+            folds.remove(n - 1);
+        } else {
+            folds.drain(k - 1..=k);
+        }
+    }
+}
+
+/// The branch of steady flows of one scene in (w_top, m_t).
+#[derive(Debug, Clone, PartialEq)]
+pub struct HoldupBranch {
+    /// The points, in order along the branch, oriented so that the first has the smaller w_top.
+    pub points: Vec<BranchPoint>,
+    /// The folds, in the same order (noise folds dropped: [`HoldupBranchConfig::fold_tol`]).
+    pub folds: Vec<Fold>,
+    /// How the branch ended before its first point and after its last.
+    pub ends: [BranchEnd; 2],
+    /// Evaluations of the residual (shots), the start search excluded.
+    pub evaluations: usize,
+    /// The settings used.
+    pub config: HoldupBranchConfig,
+}
+
+/// A steady flow found on a traced branch.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BranchFlow {
+    /// Free-surface temperature.
+    pub w_top: f64,
+    /// The hold-up asked for.
+    pub m_t: f64,
+    /// The residual H − w'_(4.22)/w at the root.
+    pub residual: f64,
+    /// Brent iterations at that m_t.
+    pub iterations: usize,
+    /// The bracket in w_top from the two branch points either side of m = m_t.
+    pub bracket: (f64, f64),
+}
+
+const HOLDUP_NAMES: (&str, &str) = ("w_top", "m_t");
+
+fn holdup_phys(x: f64, p: f64) -> (f64, f64) {
+    (x.exp(), p)
+}
+
+/// The shooting residual r(w_top, m_t) of §4.3 in the continuation coordinates (ln w_top, m_t).
+fn holdup_residual(model: &Model) -> impl FnMut(f64, f64) -> Result<f64, InclineError> + '_ {
+    move |x, m| model.residual_for_holdup(x.exp(), m).map(|(_, b)| b.residual)
+}
+
+/// The branch of steady flows of `model`'s scene through the flow at `cfg.w_start`, followed in
+/// both directions by pseudo-arclength continuation in (ln w_top, m_t) until it leaves the box
+/// (or a corrector fails: see [`HoldupBranch::ends`]). The residual is the shooting residual
+/// r = H − w'_(4.22)/w at the depth where (4.23) gives m_t, slip from (4.20).
+///
+/// # Errors
+/// [`BranchError::OutOfRange`] for bad settings; [`BranchError::NoStart`] when the
+/// prescribed-w_top procedure finds no base at `w_start` with m_t in the box;
+/// [`BranchError::StartNotOnBranch`] / [`BranchError::Model`] when the start cannot be
+/// corrected or its residual fails.
+pub fn trace_holdup_branch(model: &Model, cfg: &HoldupBranchConfig) -> Result<HoldupBranch, BranchError> {
+    cfg.validate()?;
+    let mut scene = model.scene().clone();
+    scene.flow.m_t = None;
+    scene.flow.w_top = Some(cfg.w_start);
+    scene.flow.m_max = cfg.m_range.1;
+    let no_start = |source| BranchError::NoStart {
+        w_top: cfg.w_start,
+        source,
+    };
+    let flows = Model::new(&scene)?.solve().map_err(no_start)?;
+    let m0 = flows
+        .solutions
+        .iter()
+        .map(|s| s.scalars.m_t)
+        .find(|m| *m >= cfg.m_range.0 && *m <= cfg.m_range.1)
+        .ok_or(no_start(InclineError::NoBase {
+            w_top: cfg.w_start,
+            mass: f64::NAN,
+            m_max: cfg.m_range.1,
+            depth: f64::NAN,
+        }))?;
+    follow_holdup_branch(model, (cfg.w_start, m0), cfg)
+}
+
+/// As [`trace_holdup_branch`], from a given start (w_top, m_t) on or near the branch.
+///
+/// # Errors
+/// As [`trace_holdup_branch`], without `NoStart`.
+pub fn follow_holdup_branch(
+    model: &Model,
+    start: (f64, f64),
+    cfg: &HoldupBranchConfig,
+) -> Result<HoldupBranch, BranchError> {
+    cfg.validate()?;
+    if !(start.0 > 0.0 && start.0.is_finite()) {
+        return Err(BranchError::OutOfRange {
+            name: "start.w_top",
+            value: start.0,
+            range: "(0, inf)",
+        });
+    }
+    let mut c = cfg.continuation;
+    c.x_range = (cfg.w_range.0.ln(), cfg.w_range.1.ln());
+    c.p_range = cfg.m_range;
+    let z0 = (start.0.ln(), start.1);
+    let mut probe = Probe::new(holdup_residual(model));
+    let (mut pts, mut folds, mut ends) = both_ways(&mut probe, z0, c, HOLDUP_NAMES, holdup_phys)?;
+    // Orient the branch toward increasing w_top.
+    if pts.len() >= 2 && pts[0].0 > pts[pts.len() - 1].0 {
+        pts.reverse();
+        folds.reverse();
+        ends.reverse();
+    }
+    if let (Some(first), Some(last)) = (pts.first(), pts.last()) {
+        drop_noise_folds(&mut folds, (first.1, last.1), cfg.fold_tol);
+    }
+    let points = pts
+        .iter()
+        .map(|&(x, p)| BranchPoint {
+            w_top: x.exp(),
+            m_t: p,
+            residual: probe.value(x, p),
+        })
+        .collect();
+    let folds = folds
+        .iter()
+        .map(|&f| Fold {
+            w_top: f.0.exp(),
+            m_t: f.1,
+            kind: fold_kind(&pts, f),
+        })
+        .collect();
+    Ok(HoldupBranch {
+        points,
+        folds,
+        ends,
+        evaluations: probe.cache.len(),
+        config: *cfg,
+    })
+}
+
+/// Folds (x, p) and points of a branch followed both ways from z0, joined at the start.
+type Joined = (Vec<(f64, f64)>, Vec<(f64, f64)>, [BranchEnd; 2]);
+
+fn both_ways<F: FnMut(f64, f64) -> Result<f64, InclineError>>(
+    probe: &mut Probe<F>,
+    z0: (f64, f64),
+    mut c: ContinuationConfig,
+    names: (&'static str, &'static str),
+    to_phys: fn(f64, f64) -> (f64, f64),
+) -> Result<Joined, BranchError> {
+    c.direction = -1.0;
+    let back = probe.follow(z0, &c, names, to_phys)?;
+    let back_end = probe.end(back.stop, to_phys);
+    let mut points: Vec<(f64, f64)> = back.points.iter().rev().copied().collect();
+    let mut folds: Vec<(f64, f64)> = back.folds.iter().rev().copied().collect();
+    let fwd_end = if back.stop == StopReason::Closed {
+        BranchEnd::Closed
+    } else {
+        c.direction = 1.0;
+        let fwd = probe.follow(z0, &c, names, to_phys)?;
+        points.extend(fwd.points.iter().skip(1));
+        folds.extend(fwd.folds.iter());
+        probe.end(fwd.stop, to_phys)
+    };
+    Ok((points, folds, [back_end, fwd_end]))
+}
+
+impl HoldupBranch {
+    /// Ok when both ends of the branch left the box (so it holds every flow in the box).
+    ///
+    /// # Errors
+    /// The typed error of the first end that did not leave the box
+    /// ([`BranchError::CorrectorFailed`], [`BranchError::ResidualFailed`],
+    /// [`BranchError::MaxPoints`], [`BranchError::Closed`]).
+    pub fn complete(&self) -> Result<(), BranchError> {
+        for end in &self.ends {
+            if !matches!(end, BranchEnd::LeftBox { .. }) {
+                return Err(end.clone().into_error(
+                    HOLDUP_NAMES,
+                    self.points.len(),
+                    "leaving the w_top range at both ends",
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// Every steady flow at hold-up `m_t`: the crossings of the branch with m = m_t, each
+    /// refined by Brent on w_top with the residual of [`Model::residual_for_holdup`] at that
+    /// m_t (the model's root settings), in order along the branch.
+    ///
+    /// # Errors
+    /// [`BranchError::OutOfRange`] for a non-finite or non-positive m_t; the error of
+    /// [`HoldupBranch::complete`] when the branch is not complete; [`BranchError::Crossing`]
+    /// when a crossing does not bracket a root at m_t.
+    pub fn flows_at(&self, model: &Model, m_t: f64) -> Result<Vec<BranchFlow>, BranchError> {
+        if !(m_t.is_finite() && m_t > 0.0) {
+            return Err(BranchError::OutOfRange {
+                name: "m_t",
+                value: m_t,
+                range: "(0, inf)",
+            });
+        }
+        self.complete()?;
+        let root_cfg = model.solver_record().root;
+        let mut out = Vec::new();
+        for (i, pair) in self.points.windows(2).enumerate() {
+            let (a, b) = (pair[0], pair[1]);
+            let (da, db) = (a.m_t - m_t, b.m_t - m_t);
+            // An exact hit at a point is found once, from the segment that starts there (or
+            // the last point).
+            let hit_end = i + 2 == self.points.len() && db == 0.0;
+            if !(da == 0.0 || ((da < 0.0) != (db < 0.0) && db != 0.0) || hit_end) {
+                continue;
+            }
+            let (lo, hi) = (a.w_top.min(b.w_top), a.w_top.max(b.w_top));
+            let exact = if da == 0.0 {
+                Some(a.w_top)
+            } else if hit_end {
+                Some(b.w_top)
+            } else {
+                None
+            };
+            let root = match exact {
+                Some(w) => {
+                    let r = model.residual_for_holdup(w, m_t)?.1.residual;
+                    (w, r, 0)
+                }
+                None => {
+                    let r = find_root(
+                        |w| model.residual_for_holdup(w, m_t).map(|(_, s)| s.residual),
+                        lo,
+                        hi,
+                        &root_cfg,
+                    )
+                    .map_err(|e| BranchError::Crossing {
+                        m_t,
+                        w_a: a.w_top,
+                        w_b: b.w_top,
+                        source: Box::new(e),
+                    })?;
+                    (r.x, r.f, r.iterations)
+                }
+            };
+            out.push(BranchFlow {
+                w_top: root.0,
+                m_t,
+                residual: root.1,
+                iterations: root.2,
+                bracket: (lo, hi),
+            });
+        }
+        Ok(out)
+    }
+}
+
+/// The branch of `model`'s scene over the model's w_top range ([`HoldupBranchConfig::for_model`])
+/// and every steady flow on it at the model's prescribed hold-up.
+///
+/// # Errors
+/// [`BranchError::OutOfRange`] when the model prescribes w_top instead of m_t; the errors of
+/// [`trace_holdup_branch`] and [`HoldupBranch::flows_at`].
+pub fn flows_at_holdup(model: &Model) -> Result<(HoldupBranch, Vec<BranchFlow>), BranchError> {
+    let Target::Holdup(m_t) = model.target() else {
+        return Err(BranchError::OutOfRange {
+            name: "flow.m_t",
+            value: f64::NAN,
+            range: "a prescribed hold-up (the scene prescribes w_top)",
+        });
+    };
+    let branch = trace_holdup_branch(model, &HoldupBranchConfig::for_model(model))?;
+    let flows = branch.flows_at(model, m_t)?;
+    Ok((branch, flows))
+}
+
+/// A point of the branch of bases at fixed w_top in (m, φ).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PhiPoint {
+    /// Hold-up at the base.
+    pub m: f64,
+    /// Inclination (degrees).
+    pub phi_deg: f64,
+    /// The shooting residual there.
+    pub residual: f64,
+}
+
+/// A fold of the branch of bases in φ: an edge of the range of φ with a base.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PhiFold {
+    /// Inclination at the fold (degrees).
+    pub phi_deg: f64,
+    /// Hold-up of the base at the fold (where the two bases merge).
+    pub m: f64,
+    /// Minimum or maximum of φ along the branch.
+    pub kind: FoldKind,
+}
+
+/// Settings of [`follow_phi_branch`]. The continuation runs in x = ln m, p = φ (degrees).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PhiBranchConfig {
+    /// Steps, corrector, point budget and the direction of travel in φ (its box is set from
+    /// the fields below).
+    pub continuation: ContinuationConfig,
+    /// Box in the hold-up m, 0 < lo < hi.
+    pub m_range: (f64, f64),
+    /// Box in φ (degrees), inside [0, 45].
+    pub phi_range_deg: (f64, f64),
+    /// Stop after the first fold (the continuation is run in chunks of `chunk_points`).
+    pub stop_at_first_fold: bool,
+    /// Points per chunk when stopping at the first fold, ≥ 2.
+    pub chunk_points: usize,
+}
+
+impl Default for PhiBranchConfig {
+    /// The continuation settings of the hold-up branch with a first step of 1 (the largest;
+    /// the corrector halves it where needed), toward smaller φ, at most 400 points, m in
+    /// [1e-9, 100], φ in [0.01°, 45°], stopping at the first fold, chunks of 4 points (the
+    /// cold-flow edges of Figs 4.6, 4.7 are reached in 4–7 points; 12–20 ms each).
+    fn default() -> Self {
+        PhiBranchConfig {
+            continuation: ContinuationConfig {
+                ds: 1.0,
+                direction: -1.0,
+                max_points: 400,
+                ..branch_continuation()
+            },
+            m_range: (1e-9, 100.0),
+            phi_range_deg: (0.01, crate::scene::MAX_PHI_DEG),
+            stop_at_first_fold: true,
+            chunk_points: 4,
+        }
+    }
+}
+
+impl PhiBranchConfig {
+    /// `OutOfRange` naming the first bad setting.
+    ///
+    /// # Errors
+    /// [`BranchError::OutOfRange`].
+    pub fn validate(&self) -> Result<(), BranchError> {
+        let (a, b) = self.m_range;
+        if !(a.is_finite() && b.is_finite() && a > 0.0 && a < b) {
+            return Err(BranchError::OutOfRange {
+                name: "m_range",
+                value: a,
+                range: "0 < lo < hi < inf",
+            });
+        }
+        let (c, d) = self.phi_range_deg;
+        if !(c >= 0.0 && d <= crate::scene::MAX_PHI_DEG && c < d) {
+            return Err(BranchError::OutOfRange {
+                name: "phi_range_deg",
+                value: c,
+                range: "0 <= lo < hi <= 45",
+            });
+        }
+        if self.chunk_points < 2 {
+            return Err(BranchError::OutOfRange {
+                name: "chunk_points",
+                value: self.chunk_points as f64,
+                range: ">= 2",
+            });
+        }
+        self.continuation.validate()?;
+        Ok(())
+    }
+}
+
+/// The branch of bases at fixed w_top in (m, φ).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PhiBranch {
+    /// The free-surface temperature.
+    pub w_top: f64,
+    /// Points in order of travel.
+    pub points: Vec<PhiPoint>,
+    /// Folds in order of travel.
+    pub folds: Vec<PhiFold>,
+    /// How the branch ended.
+    pub end: BranchEnd,
+    /// Evaluations of the residual.
+    pub evaluations: usize,
+}
+
+const PHI_NAMES: (&str, &str) = ("m", "phi_deg");
+
+fn phi_phys(x: f64, p: f64) -> (f64, f64) {
+    (x.exp(), p)
+}
+
+/// Follows the bases of the prescribed-w_top procedure (§4.5) of `scene` at free-surface
+/// temperature `w_top` in (ln m, φ) from `start` = (m, φ in degrees), in the direction
+/// `cfg.continuation.direction` in φ: the zeros of r(m, φ) = H − w'_(4.22)/w at the depth
+/// where (4.23) gives m, with the scene rebuilt at each φ (its prescribed m_t or w_top is not
+/// used).
+///
+/// # Errors
+/// [`BranchError::OutOfRange`] for bad settings or w_top; [`BranchError::Model`] for an
+/// invalid scene or a residual failing at the start; [`BranchError::StartNotOnBranch`].
+pub fn follow_phi_branch(
+    scene: &Scene,
+    w_top: f64,
+    start: (f64, f64),
+    cfg: &PhiBranchConfig,
+) -> Result<PhiBranch, BranchError> {
+    cfg.validate()?;
+    if !(w_top.is_finite() && w_top > 0.0) {
+        return Err(BranchError::OutOfRange {
+            name: "w_top",
+            value: w_top,
+            range: "(0, inf)",
+        });
+    }
+    if !(start.0.is_finite() && start.0 > 0.0) {
+        return Err(BranchError::OutOfRange {
+            name: "start.m",
+            value: start.0,
+            range: "(0, inf)",
+        });
+    }
+    Model::new(scene)?;
+    let mut s = scene.clone();
+    let residual = move |x: f64, phi: f64| -> Result<f64, InclineError> {
+        s.flow.phi_deg = phi;
+        let model = Model::new(&s)?;
+        model.residual_for_holdup(w_top, x.exp()).map(|(_, b)| b.residual)
+    };
+    let mut probe = Probe::new(residual);
+    let mut c = cfg.continuation;
+    c.x_range = (cfg.m_range.0.ln(), cfg.m_range.1.ln());
+    c.p_range = cfg.phi_range_deg;
+    let budget = c.max_points;
+    if cfg.stop_at_first_fold {
+        c.max_points = cfg.chunk_points.min(budget);
+    }
+    let mut z = (start.0.ln(), start.1);
+    let mut pts: Vec<(f64, f64)> = Vec::new();
+    let mut folds: Vec<(f64, f64)> = Vec::new();
+    let end = loop {
+        let b = probe.follow(z, &c, PHI_NAMES, phi_phys)?;
+        let skip = usize::from(!pts.is_empty());
+        pts.extend(b.points.iter().skip(skip));
+        folds.extend(b.folds.iter());
+        if cfg.stop_at_first_fold && !folds.is_empty() {
+            break BranchEnd::FoldReached;
+        }
+        if b.stop != StopReason::MaxPoints || !cfg.stop_at_first_fold || pts.len() >= budget {
+            break probe.end(b.stop, phi_phys);
+        }
+        // Continue from the last point in the direction of travel in φ.
+        let n = b.points.len();
+        if n >= 2 {
+            let dp = b.points[n - 1].1 - b.points[n - 2].1;
+            if dp != 0.0 {
+                c.direction = dp.signum();
+            }
+        }
+        z = b.points[n - 1];
+    };
+    let points = pts
+        .iter()
+        .map(|&(x, p)| PhiPoint {
+            m: x.exp(),
+            phi_deg: p,
+            residual: probe.value(x, p),
+        })
+        .collect();
+    let folds = folds
+        .iter()
+        .map(|&f| PhiFold {
+            phi_deg: f.1,
+            m: f.0.exp(),
+            kind: fold_kind(&pts, f),
+        })
+        .collect();
+    Ok(PhiBranch {
+        w_top,
+        points,
+        folds,
+        end,
+        evaluations: probe.cache.len(),
+    })
+}
+
+/// The edge of the range of φ with a base at free-surface temperature `w_top`: the first fold
+/// of the branch of bases followed from `start` = (m, φ in degrees) in the direction
+/// `cfg.continuation.direction` in φ (toward smaller φ by default). For the cold flows of
+/// Figs 4.6, 4.7 this is φ_exist, where the dense base and a base inside the free-surface
+/// layer merge.
+///
+/// # Errors
+/// As [`follow_phi_branch`]; and when the branch ends without a fold, the typed error of its
+/// end: [`BranchError::LeftRange`], [`BranchError::CorrectorFailed`],
+/// [`BranchError::ResidualFailed`], [`BranchError::MaxPoints`].
+pub fn existence_edge(
+    scene: &Scene,
+    w_top: f64,
+    start: (f64, f64),
+    cfg: &PhiBranchConfig,
+) -> Result<(PhiFold, PhiBranch), BranchError> {
+    let cfg = PhiBranchConfig {
+        stop_at_first_fold: true,
+        ..*cfg
+    };
+    let b = follow_phi_branch(scene, w_top, start, &cfg)?;
+    match b.folds.first() {
+        Some(f) => Ok((*f, b)),
+        None => Err(b
+            .end
+            .clone()
+            .into_error(PHI_NAMES, b.points.len(), "a fold in phi")),
+    }
+}
