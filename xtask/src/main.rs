@@ -1,8 +1,11 @@
 //! Project automation: `cargo xtask figures [--check] [--only ID]` regenerates (or checks) every
 //! figure of the registry in `granbc::figures`; `cargo xtask verify` runs the full verification
-//! grids of the transfer rates against their defining integrals.
+//! grids of the transfer rates against their defining integrals; `cargo xtask workprec [--quick]`
+//! regenerates the work-precision tables of the Chapter 4 solves in
+//! `docs/performance-workprec.md`.
 
 mod verify;
+mod workprec;
 
 use anyhow::{Context, Result, bail};
 use granbc::figures::{Table, registry};
@@ -20,8 +23,11 @@ fn main() -> Result<()> {
     match args.first().map(String::as_str) {
         Some("figures") => figures(&args[1..]),
         Some("verify") => verify::run(&root(), &args[1..]),
+        Some("workprec") => workprec::run(&root(), &args[1..]),
         _ => {
-            eprintln!("usage: cargo xtask figures [--check] [--only ID] | cargo xtask verify [--quick]");
+            eprintln!(
+                "usage: cargo xtask figures [--check] [--only ID] | cargo xtask verify [--quick] | cargo xtask workprec [--quick]"
+            );
             bail!("unknown or missing command")
         }
     }

@@ -1,9 +1,10 @@
 //! Steady solutions: every root of the shooting residual, their profiles and scalars
 //! (β, ṁ (4.24), slip, u_top, u_bottom, ū, ν̄, w̄, w_top, w_base).
 
+use rayon::prelude::*;
 use serde::Serialize;
 use solve::ode::Method;
-use solve::root::{RootConfig, ScanConfig, find_root, find_root_from, scan_adaptive, secant_polish};
+use solve::root::{RootConfig, ScanConfig, find_root, find_root_from, scan_adaptive_batch, secant_polish};
 
 use crate::InclineError;
 use crate::model::{BaseState, Model, N_STATE, Shot, SolverRecord};
@@ -229,18 +230,19 @@ impl Model {
     fn solve_holdup(&self, m_t: f64) -> Result<SteadyFlows, InclineError> {
         let (a, b) = self.record.w_range;
         let scan_ode = self.record.scan_ode;
-        let scan = scan_adaptive(
-            |w| match self.holdup_residual_with(w, m_t, &scan_ode) {
-                // A column that runs out of mass is a physical outcome; any other failure
-                // at the scan's loose tolerances (a step past the packing guard, an
-                // overflow) is retried at the preset's.
-                Err(e)
-                    if scan_ode != self.record.ode && !matches!(e, InclineError::HoldupNotReached { .. }) =>
-                {
-                    self.holdup_residual(w, m_t)
-                }
-                r => r,
-            },
+        let one = |w: f64| match self.holdup_residual_with(w, m_t, &scan_ode) {
+            // A column that runs out of mass is a physical outcome; any other failure at the
+            // scan's loose tolerances (a step past the packing guard, an overflow) is
+            // retried at the preset's.
+            Err(e) if scan_ode != self.record.ode && !matches!(e, InclineError::HoldupNotReached { .. }) => {
+                self.holdup_residual(w, m_t)
+            }
+            r => r,
+        };
+        // The points of each scan pass are independent: evaluated on the machine's cores
+        // (rayon; the result does not depend on the number of threads).
+        let scan = scan_adaptive_batch(
+            |ws: &[f64]| ws.par_iter().map(|&w| one(w)).collect(),
             a,
             b,
             &ScanConfig {

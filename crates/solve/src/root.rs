@@ -361,6 +361,23 @@ pub fn scan_adaptive<E, F: FnMut(f64) -> Result<f64, E>>(
     b: f64,
     cfg: &ScanConfig,
 ) -> Result<Scan<E>, SolveError<Infallible>> {
+    scan_adaptive_batch(|xs| xs.iter().map(|&x| f(x)).collect(), a, b, cfg)
+}
+
+/// [`scan_adaptive`] with f evaluated a batch at a time: the points of the first pass, then
+/// those of each halving pass (independent of each other, so the caller may evaluate them
+/// in parallel; the result does not depend on the order). `eval` must return one value per
+/// point, in order.
+///
+/// # Errors
+/// As [`scan_adaptive`]; `InvalidConfig` (`batch`) if `eval` returns a wrong number of
+/// values.
+pub fn scan_adaptive_batch<E, F: FnMut(&[f64]) -> Vec<Result<f64, E>>>(
+    mut eval: F,
+    a: f64,
+    b: f64,
+    cfg: &ScanConfig,
+) -> Result<Scan<E>, SolveError<Infallible>> {
     cfg.validate()?;
     let n = cfg.points;
     let mut scan = Scan {
@@ -383,19 +400,32 @@ pub fn scan_adaptive<E, F: FnMut(f64) -> Result<f64, E>>(
     };
     let mut values: Vec<Option<Result<f64, E>>> = (0..n).map(|_| None).collect();
     let mut finite: Vec<Option<f64>> = vec![None; n];
-    let mut evaluate = |i: usize, values: &mut Vec<Option<Result<f64, E>>>, finite: &mut Vec<Option<f64>>| {
-        let v = f(grid(i));
-        finite[i] = match &v {
-            Ok(y) if y.is_finite() => Some(*y),
-            _ => None,
-        };
-        values[i] = Some(v);
-    };
-    for i in (0..n).step_by(cfg.stride).chain(std::iter::once(n - 1)) {
-        if values[i].is_none() {
-            evaluate(i, &mut values, &mut finite);
+    let mut evaluate = |idx: &[usize],
+                        values: &mut Vec<Option<Result<f64, E>>>,
+                        finite: &mut Vec<Option<f64>>|
+     -> Result<(), SolveError<Infallible>> {
+        let xs: Vec<f64> = idx.iter().map(|&i| grid(i)).collect();
+        let vs = eval(&xs);
+        check(
+            vs.len() == xs.len(),
+            "batch",
+            vs.len() as f64,
+            "one value per point",
+        )?;
+        for (&i, v) in idx.iter().zip(vs) {
+            finite[i] = match &v {
+                Ok(y) if y.is_finite() => Some(*y),
+                _ => None,
+            };
+            values[i] = Some(v);
         }
+        Ok(())
+    };
+    let mut first: Vec<usize> = (0..n).step_by(cfg.stride).collect();
+    if first.last() != Some(&(n - 1)) {
+        first.push(n - 1);
     }
+    evaluate(&first, &mut values, &mut finite)?;
     // Each pass halves the flagged intervals; every pass adds a sample or ends the loop, so
     // there are at most n passes.
     loop {
@@ -429,7 +459,7 @@ pub fn scan_adaptive<E, F: FnMut(f64) -> Result<f64, E>>(
                 local_min || bend
             })
             .collect();
-        let mut added = false;
+        let mut halves = Vec::new();
         for k in 0..m.saturating_sub(1) {
             let (i, j) = (idx[k], idx[k + 1]);
             if j - i < 2 {
@@ -443,13 +473,13 @@ pub fn scan_adaptive<E, F: FnMut(f64) -> Result<f64, E>>(
                 (None, None) => false,
             };
             if refine {
-                evaluate((i + j) / 2, &mut values, &mut finite);
-                added = true;
+                halves.push((i + j) / 2);
             }
         }
-        if !added {
+        if halves.is_empty() {
             break;
         }
+        evaluate(&halves, &mut values, &mut finite)?;
     }
     let mut prev: Option<(f64, f64)> = None;
     for (i, v) in values.into_iter().enumerate() {

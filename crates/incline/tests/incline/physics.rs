@@ -504,3 +504,26 @@ fn solve_near_finds_the_nearest_flow() {
         Err(InclineError::OutOfRange { key: "flow.m_t", .. })
     ));
 }
+
+/// The scan evaluates each pass on rayon's pool: one thread and many give the same flows,
+/// bit for bit.
+#[test]
+fn parallel_scan_is_deterministic() {
+    let scene = Scene::simple(0.9, 0.9, FRAC_PI_6, StatisticalVibration::default(), 13.5, 6.6);
+    let m = Model::new(&scene).unwrap();
+    let serial = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap()
+        .install(|| m.solve().unwrap());
+    let parallel = rayon::ThreadPoolBuilder::new()
+        .num_threads(4)
+        .build()
+        .unwrap()
+        .install(|| m.solve().unwrap());
+    assert_eq!(serial.solutions.len(), 3);
+    assert_eq!(serial.scan, parallel.scan);
+    for (a, b) in serial.solutions.iter().zip(&parallel.solutions) {
+        assert_eq!(a.scalars, b.scalars);
+    }
+}
