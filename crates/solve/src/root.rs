@@ -378,58 +378,122 @@ pub fn scan_adaptive_batch<E, F: FnMut(&[f64]) -> Vec<Result<f64, E>>>(
     b: f64,
     cfg: &ScanConfig,
 ) -> Result<Scan<E>, SolveError<Infallible>> {
-    cfg.validate()?;
-    let n = cfg.points;
-    let mut scan = Scan {
-        brackets: Vec::new(),
-        samples: Vec::new(),
-    };
-    if !a.is_finite() || !b.is_finite() || (cfg.log && (a <= 0.0 || b <= 0.0)) {
-        return Ok(scan);
-    }
-    let (la, lb) = if cfg.log { (a.ln(), b.ln()) } else { (a, b) };
-    let grid = |i: usize| -> f64 {
-        if i == 0 {
-            a
-        } else if i == n - 1 {
-            b
-        } else {
-            let t = la + (lb - la) * (i as f64 / (n - 1) as f64);
-            if cfg.log { t.exp() } else { t }
+    let mut scan = AdaptiveScan::new(a, b, cfg)?;
+    loop {
+        let xs = scan.next_batch();
+        if xs.is_empty() {
+            return Ok(scan.finish());
         }
-    };
-    let mut values: Vec<Option<Result<f64, E>>> = (0..n).map(|_| None).collect();
-    let mut finite: Vec<Option<f64>> = vec![None; n];
-    let mut evaluate = |idx: &[usize],
-                        values: &mut Vec<Option<Result<f64, E>>>,
-                        finite: &mut Vec<Option<f64>>|
-     -> Result<(), SolveError<Infallible>> {
-        let xs: Vec<f64> = idx.iter().map(|&i| grid(i)).collect();
-        let vs = eval(&xs);
+        scan.feed(eval(&xs))?;
+    }
+}
+
+/// The adaptive scan of [`scan_adaptive`] as a resumable state: ask for the next batch of
+/// points, feed their values, repeat until the batch is empty, then [`Self::finish`]. Between
+/// passes the brackets found so far ([`Self::brackets`]) are available, so that a caller can
+/// start refining a root while the scan goes on. Bounded: every pass adds a sample or is the
+/// last, so there are at most `points` passes.
+#[derive(Debug)]
+pub struct AdaptiveScan<E> {
+    cfg: ScanConfig,
+    a: f64,
+    b: f64,
+    values: Vec<Option<Result<f64, E>>>,
+    finite: Vec<Option<f64>>,
+    /// Grid indices of the batch handed out and not yet fed.
+    pending: Vec<usize>,
+    started: bool,
+    empty: bool,
+}
+
+impl<E> AdaptiveScan<E> {
+    /// A scan of [a, b] with `cfg`; non-finite ends, or `log` with an end ≤ 0, give a scan with
+    /// no points (as [`scan_brackets`]).
+    ///
+    /// # Errors
+    /// `InvalidConfig` for bad settings.
+    pub fn new(a: f64, b: f64, cfg: &ScanConfig) -> Result<Self, SolveError<Infallible>> {
+        cfg.validate()?;
+        let empty = !a.is_finite() || !b.is_finite() || (cfg.log && (a <= 0.0 || b <= 0.0));
+        let n = cfg.points;
+        Ok(Self {
+            cfg: *cfg,
+            a,
+            b,
+            values: (0..n).map(|_| None).collect(),
+            finite: vec![None; n],
+            pending: Vec::new(),
+            started: false,
+            empty,
+        })
+    }
+
+    fn grid(&self, i: usize) -> f64 {
+        let n = self.cfg.points;
+        if i == 0 {
+            self.a
+        } else if i == n - 1 {
+            self.b
+        } else if self.cfg.log {
+            let (la, lb) = (self.a.ln(), self.b.ln());
+            (la + (lb - la) * (i as f64 / (n - 1) as f64)).exp()
+        } else {
+            self.a + (self.b - self.a) * (i as f64 / (n - 1) as f64)
+        }
+    }
+
+    /// The points of the next pass (the first pass, then the midpoints of the intervals where
+    /// a root may hide); empty when the scan is complete. Calling it again before
+    /// [`Self::feed`] returns the same batch.
+    pub fn next_batch(&mut self) -> Vec<f64> {
+        if self.empty {
+            return Vec::new();
+        }
+        if self.pending.is_empty() {
+            self.pending = if self.started {
+                self.halves()
+            } else {
+                self.first_pass()
+            };
+            self.started = true;
+        }
+        self.pending.iter().map(|&i| self.grid(i)).collect()
+    }
+
+    /// The values at the points of the last [`Self::next_batch`], in order.
+    ///
+    /// # Errors
+    /// `InvalidConfig` (`batch`) for a wrong number of values.
+    pub fn feed(&mut self, vs: Vec<Result<f64, E>>) -> Result<(), SolveError<Infallible>> {
         check(
-            vs.len() == xs.len(),
+            vs.len() == self.pending.len(),
             "batch",
             vs.len() as f64,
-            "one value per point",
+            "one value per point of the last batch",
         )?;
-        for (&i, v) in idx.iter().zip(vs) {
-            finite[i] = match &v {
+        for (i, v) in std::mem::take(&mut self.pending).into_iter().zip(vs) {
+            self.finite[i] = match &v {
                 Ok(y) if y.is_finite() => Some(*y),
                 _ => None,
             };
-            values[i] = Some(v);
+            self.values[i] = Some(v);
         }
         Ok(())
-    };
-    let mut first: Vec<usize> = (0..n).step_by(cfg.stride).collect();
-    if first.last() != Some(&(n - 1)) {
-        first.push(n - 1);
     }
-    evaluate(&first, &mut values, &mut finite)?;
-    // Each pass halves the flagged intervals; every pass adds a sample or ends the loop, so
-    // there are at most n passes.
-    loop {
-        let idx: Vec<usize> = (0..n).filter(|&i| values[i].is_some()).collect();
+
+    fn first_pass(&self) -> Vec<usize> {
+        let n = self.cfg.points;
+        let mut first: Vec<usize> = (0..n).step_by(self.cfg.stride).collect();
+        if first.last() != Some(&(n - 1)) {
+            first.push(n - 1);
+        }
+        first
+    }
+
+    /// Midpoints of the intervals to halve (module rule of [`scan_adaptive`]).
+    fn halves(&self) -> Vec<usize> {
+        let (values, finite) = (&self.values, &self.finite);
+        let idx: Vec<usize> = (0..self.cfg.points).filter(|&i| values[i].is_some()).collect();
         let m = idx.len();
         let suspicious: Vec<bool> = (0..m)
             .map(|k| {
@@ -452,7 +516,7 @@ pub fn scan_adaptive_batch<E, F: FnMut(&[f64]) -> Vec<Result<f64, E>>>(
                         let (gl, gc, gr) = (l.abs().ln(), y.abs().ln(), r.abs().ln());
                         let (hl, hr) = ((idx[k] - il) as f64, (ir - idx[k]) as f64);
                         let slope_change = (gr - gc) / hr - (gc - gl) / hl;
-                        (slope_change * hl.max(hr)).abs() > cfg.bend
+                        (slope_change * hl.max(hr)).abs() > self.cfg.bend
                     }
                     _ => false,
                 };
@@ -476,32 +540,50 @@ pub fn scan_adaptive_batch<E, F: FnMut(&[f64]) -> Vec<Result<f64, E>>>(
                 halves.push((i + j) / 2);
             }
         }
-        if halves.is_empty() {
-            break;
-        }
-        evaluate(&halves, &mut values, &mut finite)?;
+        halves
     }
-    let mut prev: Option<(f64, f64)> = None;
-    for (i, v) in values.into_iter().enumerate() {
-        let Some(v) = v else { continue };
-        let x = grid(i);
-        match finite[i] {
-            Some(y) => {
-                if y == 0.0 {
-                    scan.brackets.push((x, x));
-                } else if let Some((xp, yp)) = prev
-                    && yp != 0.0
-                    && (yp > 0.0) != (y > 0.0)
-                {
-                    scan.brackets.push((xp, x));
-                }
-                prev = Some((x, y));
+
+    /// The sign-change brackets among the samples so far, with the end values:
+    /// `((x_i, f_i), (x_j, f_j))` for consecutive evaluable samples of opposite sign, and
+    /// `((x, 0), (x, 0))` for an exact zero.
+    pub fn brackets(&self) -> Vec<((f64, f64), (f64, f64))> {
+        let mut out = Vec::new();
+        let mut prev: Option<(f64, f64)> = None;
+        for i in 0..self.cfg.points {
+            if self.values[i].is_none() {
+                continue;
             }
-            None => prev = None,
+            match self.finite[i] {
+                Some(y) => {
+                    let x = self.grid(i);
+                    if y == 0.0 {
+                        out.push(((x, 0.0), (x, 0.0)));
+                    } else if let Some((xp, yp)) = prev
+                        && yp != 0.0
+                        && (yp > 0.0) != (y > 0.0)
+                    {
+                        out.push(((xp, yp), (x, y)));
+                    }
+                    prev = Some((x, y));
+                }
+                None => prev = None,
+            }
         }
-        scan.samples.push((x, v));
+        out
     }
-    Ok(scan)
+
+    /// The samples and brackets, as [`scan_brackets`] returns them.
+    pub fn finish(self) -> Scan<E> {
+        let brackets = self.brackets().into_iter().map(|(l, h)| (l.0, h.0)).collect();
+        let grid: Vec<f64> = (0..self.cfg.points).map(|i| self.grid(i)).collect();
+        let samples = self
+            .values
+            .into_iter()
+            .zip(grid)
+            .filter_map(|(v, x)| v.map(|v| (x, v)))
+            .collect();
+        Scan { brackets, samples }
+    }
 }
 
 /// A root polished by [`secant_polish`].

@@ -244,6 +244,33 @@ mod adaptive {
         assert_eq!(ad.brackets, fine.brackets);
     }
 
+    /// Driving the resumable state by hand gives the scan of `scan_adaptive`; the brackets
+    /// between passes are those of the samples so far; a wrong batch length is refused.
+    #[test]
+    fn resumable_scan_matches_and_checks_its_batches() {
+        use solve::root::AdaptiveScan;
+        let f = |w: f64| -(w - 0.112) * (w - 0.247) * (w - 0.536) / (w * w * w * w * (1.0 + w));
+        let c = cfg(72, 8, true);
+        let mut st = AdaptiveScan::<std::convert::Infallible>::new(1e-6, 20.0, &c).unwrap();
+        let first = st.next_batch();
+        assert_eq!(first, st.next_batch(), "the pending batch is handed out again");
+        assert!(st.feed(vec![Ok(1.0)]).is_err());
+        st.feed(first.iter().map(|&w| Ok(f(w))).collect()).unwrap();
+        // After the first pass: one coarse sign change (three roots inside it).
+        assert_eq!(st.brackets().len(), 1);
+        loop {
+            let xs = st.next_batch();
+            if xs.is_empty() {
+                break;
+            }
+            st.feed(xs.iter().map(|&w| Ok(f(w))).collect()).unwrap();
+        }
+        let manual = st.finish();
+        let auto = scan_adaptive(ok(f), 1e-6, 20.0, &c).unwrap();
+        assert_eq!(manual.brackets, auto.brackets);
+        assert_eq!(manual.samples.len(), auto.samples.len());
+    }
+
     #[test]
     fn bad_settings_are_typed_errors() {
         for (c, name) in [
