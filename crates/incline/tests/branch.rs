@@ -47,8 +47,12 @@ fn fig49_branch() -> &'static (Model, HoldupBranch) {
 
 /// Both routes are Brent roots (to x_tol) of the same deterministic residual, so each lies
 /// within x_tol·max(1, w) + 2ε|w| of the one sign change; they agree to 4·x_tol·max(1, w).
-fn same_root(model: &Model, a: f64, b: f64) -> bool {
-    (a - b).abs() <= 4.0 * model.solver_record().root.x_tol * a.max(1.0)
+/// The branch's crossing `a` (Brent on w_top to x_tol) and `solve`'s root `s` are the same
+/// root: within 4·x_tol plus the error estimate `solve` states for its root (the last secant
+/// step of its polish, `RootRecord::w_top_error`).
+fn same_root(model: &Model, a: f64, s: &incline::Solution) -> bool {
+    let b = s.scalars.w_top;
+    (a - b).abs() <= 4.0 * model.solver_record().root.x_tol * a.max(1.0) + s.root.w_top_error
 }
 
 #[test]
@@ -61,7 +65,7 @@ fn the_branch_finds_the_three_flows_of_fig_4_9_that_solve_finds() {
     assert_eq!(solved.solutions.len(), 3);
     for (f, s) in flows.iter().zip(&solved.solutions) {
         assert!(
-            same_root(&model, f.w_top, s.scalars.w_top),
+            same_root(&model, f.w_top, s),
             "{} vs {}",
             f.w_top,
             s.scalars.w_top
@@ -92,7 +96,7 @@ fn none_one_two_or_three_flows_between_the_folds_as_solve_finds() {
             Ok(s) => {
                 assert_eq!(s.solutions.len(), count, "m_t = {m_t}");
                 for (f, s) in flows.iter().zip(&s.solutions) {
-                    assert!(same_root(model, f.w_top, s.scalars.w_top), "m_t = {m_t}");
+                    assert!(same_root(model, f.w_top, s), "m_t = {m_t}");
                 }
             }
             Err(InclineError::NoSteadyState { .. }) => assert_eq!(count, 0),
