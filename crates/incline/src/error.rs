@@ -67,7 +67,8 @@ pub enum InclineError {
     /// No steady state: the base residual of §4.3 has no sign change on the searched range of
     /// the free-surface temperature.
     #[error(
-        "no steady state in range: the base energy residual has no sign change for w_top in [{w_min}, {w_max}] ({evaluated} of {points} scan points evaluated; residual from {r_first} to {r_last}) at phi = {phi_deg} deg"
+        "no steady state in range: the base energy residual has no sign change for w_top in [{w_min}, {w_max}] ({evaluated} of {points} scan points evaluated{}) at phi = {phi_deg} deg",
+        residual_span(*evaluated, *r_first, *r_last)
     )]
     NoSteadyState {
         /// Lower end of the searched w_top range.
@@ -138,5 +139,14 @@ impl From<SolveError<InclineError>> for InclineError {
             SolveError::System(inner) => inner,
             other => InclineError::Solver(Box::new(other)),
         }
+    }
+}
+
+/// "; residual from a to b", or why there is none, for [`InclineError::NoSteadyState`].
+fn residual_span(evaluated: usize, r_first: f64, r_last: f64) -> String {
+    if evaluated == 0 {
+        "; the integration from the free surface failed at every point".to_string()
+    } else {
+        format!("; residual from {r_first} to {r_last}")
     }
 }

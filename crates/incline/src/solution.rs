@@ -299,7 +299,7 @@ impl Model {
                 evaluated: evaluated.len(),
                 r_first: evaluated.first().map_or(f64::NAN, |s| s.1),
                 r_last: evaluated.last().map_or(f64::NAN, |s| s.1),
-                phi_deg: self.phi.to_degrees(),
+                phi_deg: self.scene.flow.phi_deg,
             });
         }
         Ok(SteadyFlows {
@@ -397,6 +397,8 @@ impl Model {
         let mut bracket = (r0 == Some(0.0)).then_some(((w_guess, 0.0), (w_guess, 0.0)));
         let mut q: f64 = 1.05;
         let mut reach = (w_guess, w_guess);
+        let mut reach_r = (r0.unwrap_or(f64::NAN), r0.unwrap_or(f64::NAN));
+        let mut evaluable = usize::from(r0.is_some());
         while bracket.is_none() && sides.iter().any(Option::is_some) && evaluated < 80 {
             for (k, side) in sides.iter_mut().enumerate() {
                 let Some((x0, f0)) = *side else { continue };
@@ -412,10 +414,13 @@ impl Model {
                 evaluated += 1;
                 *side = r(x).map(|f| (x, f));
                 if let Some((_, f)) = *side {
+                    evaluable += 1;
                     if k == 0 {
                         reach.0 = x;
+                        reach_r.0 = f;
                     } else {
                         reach.1 = x;
+                        reach_r.1 = f;
                     }
                     if bracket.is_none() && (f == 0.0 || (f > 0.0) != (f0 > 0.0)) {
                         bracket = Some(if k == 0 {
@@ -433,10 +438,10 @@ impl Model {
                 w_min: reach.0,
                 w_max: reach.1,
                 points: evaluated,
-                evaluated,
-                r_first: f64::NAN,
-                r_last: r0.unwrap_or(f64::NAN),
-                phi_deg: self.phi.to_degrees(),
+                evaluated: evaluable,
+                r_first: reach_r.0,
+                r_last: reach_r.1,
+                phi_deg: self.scene.flow.phi_deg,
             });
         };
         // Fall-back brackets: the search bracket widened by 5 % steps.

@@ -336,7 +336,11 @@ fn extremes_converge_or_fail_typed() {
                     f.solutions.iter().map(|s| s.scalars.w_top).collect::<Vec<_>>()
                 );
             }
-            Err(e) => println!("{name}: {e}"),
+            Err(e) => {
+                // A failure says why in numbers, never with a NaN standing for "none".
+                assert!(!e.to_string().contains("NaN"), "{name}: {e}");
+                println!("{name}: {e}");
+            }
         }
         assert!(t.elapsed().as_secs_f64() < 20.0, "{name} took {:?}", t.elapsed());
     }
