@@ -146,7 +146,11 @@ impl Model {
             "roots: Brent at scan tolerance, then secant polish (Brent fallback, x_tol = {:e}, max_iterations = {}) at the solver's; solutions kept if |energy balance residual| <= {:e}",
             r.root.x_tol, r.root.max_iterations, r.energy_tolerance
         );
-        let _ = writeln!(out, "xi-quadrature preset: {:?}", r.xi_preset);
+        let _ = writeln!(
+            out,
+            "xi-quadrature preset: {:?} (scan shots: {:?})",
+            r.xi_preset, r.scan_xi_preset
+        );
         out
     }
 }

@@ -73,6 +73,9 @@ pub struct SolverRecord {
     pub scan_stride: usize,
     /// The ODE settings of the scan shots (brackets are refined with `ode`).
     pub scan_ode: OdeConfig,
+    /// The ξ-quadrature preset of the scan shots' base conditions: the preset's, except
+    /// `default` in place of the adaptive rule of `accurate`.
+    pub scan_xi_preset: geometry::quad::Preset,
     /// Largest |relative residual| of the global energy balance of a returned solution.
     pub energy_tolerance: f64,
     /// ν at the free surface.
@@ -89,6 +92,8 @@ pub struct Model {
     pub(crate) nu_m: f64,
     pub(crate) e: Restitution,
     pub(crate) boundary: BumpyBoundary,
+    /// The boundary with the scan's ξ-rule (see [`SolverRecord::scan_xi_preset`]).
+    pub(crate) scan_boundary: BumpyBoundary,
     pub(crate) phi: f64,
     pub(crate) sin_phi: f64,
     pub(crate) cos_phi: f64,
@@ -168,8 +173,16 @@ impl Model {
         let parts = scene.parts()?;
         let s = &scene.solver;
         let preset = s.preset;
-        let boundary = BumpyBoundary::with_preset(parts.wall, parts.e_w, parts.vibration, preset.quad())?
-            .with_closure(parts.closure);
+        let boundary =
+            BumpyBoundary::with_preset(parts.wall.clone(), parts.e_w, parts.vibration, preset.quad())?
+                .with_closure(parts.closure);
+        let scan_xi_preset = match preset.quad() {
+            geometry::quad::Preset::Accurate => geometry::quad::Preset::Default,
+            p => p,
+        };
+        let scan_boundary =
+            BumpyBoundary::with_preset(parts.wall, parts.e_w, parts.vibration, scan_xi_preset)?
+                .with_closure(parts.closure);
         let mut ode = OdeConfig::preset(preset.solve());
         let base_steps = match ode.method {
             Method::DormandPrince { max_steps, .. } | Method::Rk4 { max_steps, .. } => max_steps,
@@ -236,6 +249,7 @@ impl Model {
             nu_m: parts.closure.nu_m(),
             e: parts.e,
             boundary,
+            scan_boundary,
             phi,
             sin_phi: phi.sin(),
             cos_phi: phi.cos(),
@@ -246,6 +260,7 @@ impl Model {
                 ode,
                 root,
                 xi_preset: preset.quad(),
+                scan_xi_preset,
                 w_range: (s.w_top_min, s.w_top_max),
                 scan_points: s.scan_points,
                 scan_log: s.scan_log,
@@ -440,6 +455,23 @@ impl Model {
         m_t: f64,
         ode: &OdeConfig,
     ) -> Result<f64, InclineError> {
+        self.core_residual(w_top, m_t, ode, &self.boundary)
+    }
+
+    /// The core residual at scan settings: the scan's ODE tolerances and the scan's ξ-rule
+    /// (the default rule where the preset's is the adaptive one of `accurate`: the sign of
+    /// the residual needs few digits, and the adaptive rule made a scan shot 4× dearer).
+    pub(crate) fn scan_residual(&self, w_top: f64, m_t: f64) -> Result<f64, InclineError> {
+        self.core_residual(w_top, m_t, &self.record.scan_ode, &self.scan_boundary)
+    }
+
+    fn core_residual(
+        &self,
+        w_top: f64,
+        m_t: f64,
+        ode: &OdeConfig,
+        boundary: &BumpyBoundary,
+    ) -> Result<f64, InclineError> {
         let core = Core {
             model: self,
             target_mass: m_t,
@@ -459,7 +491,7 @@ impl Model {
         };
         self.check_stop(stop, z, y[0], y[3], m_t)?;
         let (nu, _) = self.nu_of(y[0]);
-        Ok(self.base_conditions(nu, y[1].exp(), y[2])?.2)
+        Ok(self.base_conditions_on(boundary, nu, y[1].exp(), y[2])?.2)
     }
 
     /// The error of a shot that did not stop at the hold-up target.
@@ -484,11 +516,20 @@ impl Model {
     /// Slip from (4.20), w' from (4.22) and the residual r = H − w'_(4.22)/w at a base with
     /// ν, w and H = w'/w.
     fn base_conditions(&self, nu: f64, w: f64, h: f64) -> Result<(f64, f64, f64), InclineError> {
+        self.base_conditions_on(&self.boundary, nu, w, h)
+    }
+
+    /// [`Self::base_conditions`] with the given boundary (the scan's ξ-rule).
+    fn base_conditions_on(
+        &self,
+        boundary: &BumpyBoundary,
+        nu: f64,
+        w: f64,
+        h: f64,
+    ) -> Result<(f64, f64, f64), InclineError> {
         let co = self.closure.eval(nu)?;
-        let slip = self.boundary.slip_from_tangential_balance(&co, w, self.tan_phi)?;
-        let w_prime_required = self
-            .boundary
-            .dw_dy_from_energy_balance(&co, w, slip, self.tan_phi)?;
+        let slip = boundary.slip_from_tangential_balance(&co, w, self.tan_phi)?;
+        let w_prime_required = boundary.dw_dy_from_energy_balance(&co, w, slip, self.tan_phi)?;
         Ok((slip, w_prime_required, h - w_prime_required / w))
     }
 

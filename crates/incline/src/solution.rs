@@ -230,7 +230,7 @@ impl Model {
     fn solve_holdup(&self, m_t: f64) -> Result<SteadyFlows, InclineError> {
         let (a, b) = self.record.w_range;
         let scan_ode = self.record.scan_ode;
-        let one = |w: f64| match self.holdup_residual_with(w, m_t, &scan_ode) {
+        let one = |w: f64| match self.scan_residual(w, m_t) {
             // A column that runs out of mass is a physical outcome; any other failure at the
             // scan's loose tolerances (a step past the packing guard, an overflow) is
             // retried at the preset's.
@@ -383,12 +383,7 @@ impl Model {
                 range: "[solver.w_top_min, solver.w_top_max]",
             });
         }
-        let scan_ode = self.record.scan_ode;
-        let r = |w: f64| {
-            self.holdup_residual_with(w, m_t, &scan_ode)
-                .ok()
-                .filter(|v| v.is_finite())
-        };
+        let r = |w: f64| self.scan_residual(w, m_t).ok().filter(|v| v.is_finite());
         // The last point evaluated on each side (outward from the guess), while that side is
         // alive (evaluable and inside the range).
         let r0 = r(w_guess);
@@ -503,7 +498,7 @@ impl Model {
             // A failure here (e.g. a scan-tolerance shot reaching the packing guard) only
             // skips to the brackets below.
             if let Ok(coarse) = find_root_from(
-                |w| self.holdup_residual_with(w, m_t, &scan_ode),
+                |w| self.scan_residual(w, m_t),
                 (lo, fa),
                 (hi, fb),
                 &RootConfig {
