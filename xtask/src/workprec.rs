@@ -415,11 +415,8 @@ fn breakdown(
             continue;
         }
         let m_t = scene.flow.m_t.context("hold-up scene")?;
-        // The scan's ODE settings: rtol = atol = max(preset rtol, scan_rtol).
-        let mut scan_scene = scene.clone();
-        scan_scene.solver.rtol = Some(scene.solver.scan_rtol);
-        scan_scene.solver.atol = Some(scene.solver.scan_rtol);
-        let scan_model = Model::new(&scan_scene)?;
+        // The scan's settings (ODE tolerances and ξ-rule), as `Model::solve` evaluates them.
+        let scan_model = &row.model;
         let samples: Vec<f64> = row.flows.scan.iter().map(|(w, _)| *w).collect();
         let evaluable = row.flows.scan.iter().filter(|(_, r)| r.is_some()).count();
         // Per-sample best over repeated sweeps.
@@ -427,14 +424,14 @@ fn breakdown(
         let sweep = timer.best_of(|| {
             for (w, b) in samples.iter().zip(best.iter_mut()) {
                 let t = Instant::now();
-                let _ = black_box(scan_model.holdup_residual(*w, m_t));
+                let _ = black_box(scan_model.scan_residual(*w, m_t));
                 *b = b.min(t.elapsed().as_secs_f64());
             }
             Ok::<(), anyhow::Error>(())
         })?;
         let scan_sum: f64 = best.iter().sum();
         let w_root = row.sol().scalars.w_top;
-        let core_scan = timer.best_of(|| scan_model.holdup_residual(w_root, m_t))?;
+        let core_scan = timer.best_of(|| scan_model.scan_residual(w_root, m_t))?;
         let evaluations: usize = row.flows.solutions.iter().map(|s| s.root.iterations).sum();
         let n_sol = row.flows.solutions.len();
         let finals = n_sol as f64 * row.shot.best;
@@ -661,7 +658,7 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
     out.push_str(
         "## Cost of a solve (vibrating incline, scene 3)\n\n\
          The scan evaluates the core residual at the scan tolerance (rtol = atol = max(preset rtol, \
-         `solver.scan_rtol` = 1e-4), i.e. the same for every preset) on its samples (`flows.scan`); Σ scan shots \
+         `solver.scan_rtol` = 1e-4), i.e. the same for every preset, and the default ξ-rule where the preset's is the adaptive one of `accurate`: `Model::scan_residual`) on its samples (`flows.scan`); Σ scan shots \
          re-evaluates exactly those samples with those settings (per-sample best over repeated sweeps). Root \
          evaluations are `root.iterations` summed over the solutions (scan-tolerance Brent plus the secant polish at \
          the preset's tolerances); one full shot per solution follows; the rest (refinement, energy-balance check, \

@@ -458,10 +458,14 @@ impl Model {
         self.core_residual(w_top, m_t, ode, &self.boundary)
     }
 
-    /// The core residual at scan settings: the scan's ODE tolerances and the scan's ξ-rule
-    /// (the default rule where the preset's is the adaptive one of `accurate`: the sign of
-    /// the residual needs few digits, and the adaptive rule made a scan shot 4× dearer).
-    pub(crate) fn scan_residual(&self, w_top: f64, m_t: f64) -> Result<f64, InclineError> {
+    /// The core residual as the scan of [`Model::solve`] evaluates it: at the scan's ODE
+    /// tolerances (`SolverRecord::scan_ode`) and the scan's ξ-rule (the default rule where the
+    /// preset's is the adaptive one of `accurate`: the sign of the residual needs few digits,
+    /// and the adaptive rule made a scan shot 4× dearer).
+    ///
+    /// # Errors
+    /// As [`Self::residual_for_holdup`].
+    pub fn scan_residual(&self, w_top: f64, m_t: f64) -> Result<f64, InclineError> {
         self.core_residual(w_top, m_t, &self.record.scan_ode, &self.scan_boundary)
     }
 
