@@ -366,21 +366,12 @@ impl Model {
     /// # Errors
     /// Closure and solver errors.
     pub fn shoot_to_mass(&self, w_top: f64, mass: f64) -> Result<Shot, InclineError> {
-        self.shoot_to_mass_with(w_top, mass, &self.record.ode)
-    }
-
-    /// [`Self::shoot_to_mass`] with the given ODE settings.
-    pub(crate) fn shoot_to_mass_with(
-        &self,
-        w_top: f64,
-        mass: f64,
-        ode: &OdeConfig,
-    ) -> Result<Shot, InclineError> {
         let col = Column {
             model: self,
             target_mass: mass,
         };
-        let (trajectory, stop) = self.shoot_system(&col, self.top_state(w_top), w_top, mass, ode, true)?;
+        let ode = self.record.ode;
+        let (trajectory, stop) = self.shoot_system(&col, self.top_state(w_top), w_top, mass, &ode, true)?;
         Ok(Shot {
             w_top,
             trajectory,
@@ -445,17 +436,7 @@ impl Model {
     /// # Errors
     /// As [`Self::residual_for_holdup`].
     pub fn holdup_residual(&self, w_top: f64, m_t: f64) -> Result<f64, InclineError> {
-        self.holdup_residual_with(w_top, m_t, &self.record.ode)
-    }
-
-    /// [`Self::holdup_residual`] with the given ODE settings.
-    pub(crate) fn holdup_residual_with(
-        &self,
-        w_top: f64,
-        m_t: f64,
-        ode: &OdeConfig,
-    ) -> Result<f64, InclineError> {
-        self.core_residual(w_top, m_t, ode, &self.boundary)
+        self.core_residual(w_top, m_t, &self.record.ode, &self.boundary)
     }
 
     /// The core residual as the scan of [`Model::solve`] evaluates it: at the scan's ODE
@@ -564,17 +545,7 @@ impl Model {
     /// [`InclineError::ReachedPacking`] if the column reaches the packing guard before m_t;
     /// integration, closure and boundary errors.
     pub fn residual_for_holdup(&self, w_top: f64, m_t: f64) -> Result<(Shot, BaseState), InclineError> {
-        self.residual_for_holdup_with(w_top, m_t, &self.record.ode)
-    }
-
-    /// [`Self::residual_for_holdup`] with the given ODE settings.
-    pub(crate) fn residual_for_holdup_with(
-        &self,
-        w_top: f64,
-        m_t: f64,
-        ode: &OdeConfig,
-    ) -> Result<(Shot, BaseState), InclineError> {
-        let shot = self.shoot_to_mass_with(w_top, m_t, ode)?;
+        let shot = self.shoot_to_mass(w_top, m_t)?;
         let traj = &shot.trajectory;
         let (z, y) = match (traj.xs.last(), traj.ys.last()) {
             (Some(z), Some(y)) => (*z, *y),

@@ -279,14 +279,7 @@ impl Model {
             }
         };
         for &(lo, hi) in &scan.brackets {
-            match self.flow_in_bracket(
-                m_t,
-                (lo, hi),
-                value_at(lo),
-                value_at(hi),
-                &widen,
-                solutions.len() + 1,
-            ) {
+            match self.flow_in_bracket(m_t, (lo, hi), value_at(lo), value_at(hi), &widen) {
                 Ok(sol) => self.accept(sol, (lo, hi), &mut solutions, &mut rejected),
                 Err(reason) => rejected.push(((lo, hi), reason)),
             }
@@ -325,7 +318,6 @@ impl Model {
         r_lo: Option<f64>,
         r_hi: Option<f64>,
         widen: &dyn Fn(f64, f64, f64) -> (f64, f64),
-        label: usize,
     ) -> Result<Solution, String> {
         let refined = self
             .refine_bracket(m_t, (lo, hi), r_lo, r_hi, widen)
@@ -351,7 +343,7 @@ impl Model {
             ode_steps: shot.trajectory.info.steps,
             ode_error_estimate: shot.trajectory.info.error_estimate,
         };
-        self.assemble(shot, base, root, label).map_err(|e| e.to_string())
+        self.assemble(shot, base, root).map_err(|e| e.to_string())
     }
 
     /// The steady flow with hold-up m_t nearest to a guess of w_top — for sweeps and
@@ -445,7 +437,7 @@ impl Model {
             ((l / g).max(a), (h * g).min(b))
         };
         let sol = self
-            .flow_in_bracket(m_t, (lo, hi), Some(flo), Some(fhi), &widen, 1)
+            .flow_in_bracket(m_t, (lo, hi), Some(flo), Some(fhi), &widen)
             .map_err(|reason| InclineError::Rejected {
                 w_top: w_guess,
                 reason,
@@ -640,7 +632,7 @@ impl Model {
                 ode_steps: traj.info.steps,
                 ode_error_estimate: traj.info.error_estimate,
             };
-            let sol = self.assemble(shot.clone(), base, root, solutions.len() + 1)?;
+            let sol = self.assemble(shot.clone(), base, root)?;
             self.accept(sol, (z0, z1), &mut solutions, &mut rejected);
         }
         if solutions.is_empty() {
@@ -663,7 +655,8 @@ impl Model {
         })
     }
 
-    /// Keeps a solution that satisfies the global energy balance to `solver.energy_tolerance`
+    /// Keeps (and labels #1, #2, … in the order kept) a solution that satisfies the global
+    /// energy balance to `solver.energy_tolerance`
     /// ([`crate::checks::energy_residual`], recorded in [`RootRecord::energy_residual`]);
     /// anything else is not a steady flow of the equations but an artefact of the integration
     /// (e.g. a false root of fixed-step RK4 in a stiff cold column) and goes to `rejected`.
@@ -678,6 +671,7 @@ impl Model {
         match crate::checks::energy_residual(self, &sol) {
             Ok(r) if r.abs() <= tol => {
                 sol.root.energy_residual = r;
+                sol.label = solutions.len() + 1;
                 solutions.push(sol);
             }
             Ok(r) => rejected.push((
@@ -693,13 +687,7 @@ impl Model {
 
     /// Scalars of one solution from the base state and the trajectory (module docs of
     /// [`crate::model`]).
-    fn assemble(
-        &self,
-        shot: Shot,
-        base: BaseState,
-        root: RootRecord,
-        label: usize,
-    ) -> Result<Solution, InclineError> {
+    fn assemble(&self, shot: Shot, base: BaseState, root: RootRecord) -> Result<Solution, InclineError> {
         let yb = base.y;
         let zb = base.depth;
         let m_t = yb[3];
@@ -748,7 +736,8 @@ impl Model {
             nu_base: base.nu,
         };
         Ok(Solution {
-            label,
+            // Set by `accept`, in the order the solutions are kept.
+            label: 0,
             scalars,
             base,
             root,
