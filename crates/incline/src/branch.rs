@@ -788,12 +788,15 @@ impl HoldupBranch {
 /// [`BranchError::OutOfRange`] when the model prescribes w_top instead of m_t; the errors of
 /// [`trace_holdup_branch`] and [`HoldupBranch::flows_at`].
 pub fn flows_at_holdup(model: &Model) -> Result<(HoldupBranch, Vec<BranchFlow>), BranchError> {
-    let Target::Holdup(m_t) = model.target() else {
-        return Err(BranchError::OutOfRange {
-            name: "flow.m_t",
-            value: f64::NAN,
-            range: "a prescribed hold-up (the scene prescribes w_top)",
-        });
+    let m_t = match model.target() {
+        Target::Holdup(m_t) => m_t,
+        Target::TopTemperature { w_top, .. } => {
+            return Err(BranchError::OutOfRange {
+                name: "flow.w_top",
+                value: w_top,
+                range: "unset: the flows at a hold-up need a prescribed flow.m_t",
+            });
+        }
     };
     let branch = trace_holdup_branch(model, &HoldupBranchConfig::for_model(model))?;
     let flows = branch.flows_at(model, m_t)?;

@@ -348,7 +348,7 @@ impl Model {
 
     /// The steady flow with hold-up m_t nearest to a guess of w_top — for sweeps and
     /// continuation, where a neighbouring solution is known: no scan, a bracket search
-    /// outward from `w_guess` at scan tolerances (factors 1.05, 1.1, 1.21, … on both sides,
+    /// outward from `w_guess` at scan tolerances (factors q = 1.05, q², q⁴, … on both sides,
     /// inside `solver.w_top_min..w_top_max`), then the refinement and checks of
     /// [`Model::solve`] (scan-tolerance Brent, secant polish at the preset's tolerances,
     /// energy balance). The nearest sign change is taken; other flows farther away are not
@@ -357,15 +357,19 @@ impl Model {
     /// # Errors
     /// [`InclineError::OutOfRange`] for a guess outside the w_top range or a scene with a
     /// prescribed w_top; [`InclineError::NoSteadyState`] when no sign change is found within
-    /// the range (at most 2 × 40 shots); [`InclineError::Rejected`] when the root found there
+    /// the range (about 20 shots at most: q doubles its exponent each step);
+    /// [`InclineError::Rejected`] when the root found there
     /// fails a check (the reason is given).
     pub fn solve_near(&self, w_guess: f64) -> Result<Solution, InclineError> {
-        let Target::Holdup(m_t) = self.target else {
-            return Err(InclineError::OutOfRange {
-                key: "flow.m_t",
-                value: f64::NAN,
-                range: "a prescribed hold-up (solve_near searches in w_top)",
-            });
+        let m_t = match self.target {
+            Target::Holdup(m_t) => m_t,
+            Target::TopTemperature { w_top, .. } => {
+                return Err(InclineError::OutOfRange {
+                    key: "flow.w_top",
+                    value: w_top,
+                    range: "unset: solve_near searches in w_top for a prescribed hold-up flow.m_t",
+                });
+            }
         };
         let (a, b) = self.record.w_range;
         if !(w_guess.is_finite() && w_guess >= a && w_guess <= b) {

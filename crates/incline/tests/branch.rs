@@ -270,7 +270,10 @@ fn no_steady_flow_bad_input_and_extremes_are_typed_errors() {
     let top = Model::new(&with_w_top(&fig49(), 0.2)).unwrap();
     assert!(matches!(
         flows_at_holdup(&top),
-        Err(BranchError::OutOfRange { name: "flow.m_t", .. })
+        Err(BranchError::OutOfRange {
+            name: "flow.w_top",
+            ..
+        })
     ));
     let (model, branch) = fig49_branch();
     for m in [f64::NAN, 0.0, -1.0, f64::INFINITY] {

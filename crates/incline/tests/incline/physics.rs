@@ -505,7 +505,10 @@ fn solve_near_finds_the_nearest_flow() {
     top.flow.w_top = Some(0.3);
     assert!(matches!(
         Model::new(&top).unwrap().solve_near(0.3),
-        Err(InclineError::OutOfRange { key: "flow.m_t", .. })
+        Err(InclineError::OutOfRange {
+            key: "flow.w_top",
+            ..
+        })
     ));
 }
 
