@@ -24,6 +24,53 @@ fn check_cos_phi(cos_phi: f64) -> Result<f64, KineticError> {
     check_closed("cos_phi", cos_phi, 0.0, 1.0, "[0, 1]")
 }
 
+/// The unchecked formulas, shared by the checked relations below and by
+/// [`Coefficients::column_slopes`] (inputs validated by the caller).
+impl Coefficients {
+    /// P = ν(1 + 4G)w², eq. (4.4).
+    #[inline]
+    fn p_kernel(&self, w: f64) -> f64 {
+        self.nu * (4.0 * self.g + 1.0) * w * w
+    }
+
+    /// u' = 5𝔽w(S/P)√π/(2E), eq. (4.13), with 𝔽/E = G·(G𝔽)/(G²E).
+    #[inline]
+    fn du_kernel(&self, w: f64, r: f64) -> f64 {
+        let f_over_e = self.g * (self.g + 0.25) / self.g2_e;
+        2.5 * SQRT_PI * w * r * f_over_e
+    }
+
+    /// Γ = 24(1−e)νGw³/√π, eq. (4.7).
+    #[inline]
+    fn gamma_kernel(&self, w: f64, e: Restitution) -> f64 {
+        24.0 * e.one_minus() * self.nu * self.g * w * w * w / SQRT_PI
+    }
+
+    /// χ² of eq. (4.10), with 𝔽²/E = (G𝔽)²/(G²E) and 1/𝓜 = G²/(G²𝓜).
+    #[inline]
+    fn chi2_kernel(&self, e: Restitution, r: f64) -> f64 {
+        let gf = self.g + 0.25;
+        let f2_over_e = gf * gf / self.g2_e;
+        0.5 * self.inv_m() * (6.0 * e.one_minus() - 2.5 * PI * f2_over_e * r * r)
+    }
+
+    /// ν' of eq. (4.12), with 8G𝔽 = 2(4G + 1).
+    #[inline]
+    fn dnu_kernel(&self, w: f64, hh: f64, c: f64) -> f64 {
+        let w2 = w * w;
+        let p = 4.0 * self.g + 1.0;
+        let num = -self.nu * c - 2.0 * p * hh * self.nu * w2;
+        num / (w2 * (p + 4.0 * self.nu * self.dg))
+    }
+
+    /// H' of eq. (4.9) with the sign of χ² corrected.
+    #[inline]
+    fn dh_kernel(&self, w: f64, hh: f64, c: f64, chi2: f64) -> f64 {
+        let h = self.h;
+        (1.0 - 2.0 * h) * hh * c / ((4.0 * self.g + 1.0) * w * w) - (4.0 * h + 1.0) * hh * hh + chi2
+    }
+}
+
 impl Coefficients {
     /// Normal pressure P = 4νG𝔽w² = ν(1 + 4G)w², eqs. (4.4) and (6.26) (with 𝒯 = w²).
     ///
@@ -34,7 +81,7 @@ impl Coefficients {
     /// [`KineticError::OutOfRange`] (`w`); [`KineticError::Overflow`] (`P`).
     pub fn pressure(&self, w: f64) -> Result<f64, KineticError> {
         let w = check_w_nonneg("w", w)?;
-        finite("P", self.nu * (4.0 * self.g + 1.0) * w * w)
+        finite("P", self.p_kernel(w))
     }
 
     /// Shear stress S = 2EPu'/(5𝔽w√π) = 8νGE w u'/(5√π), eq. (4.5).
@@ -61,9 +108,7 @@ impl Coefficients {
     pub fn du_dy(&self, w: f64, stress_ratio: f64) -> Result<f64, KineticError> {
         let w = check_w_nonneg("w", w)?;
         let r = check_finite("stress_ratio", stress_ratio)?;
-        // 𝔽/E = G·(G𝔽)/(G²E)
-        let f_over_e = self.g * (self.g + 0.25) / self.g2_e;
-        finite("du_dy", 2.5 * SQRT_PI * w * r * f_over_e)
+        finite("du_dy", self.du_kernel(w, r))
     }
 
     /// Energy flux q = 2𝓜Pw'/(𝔽√π) = 8νG𝓜w²w'/√π, eq. (4.6).
@@ -101,10 +146,7 @@ impl Coefficients {
     /// [`KineticError::OutOfRange`] (`w`); [`KineticError::Overflow`] (`Gamma`).
     pub fn dissipation(&self, w: f64, e: Restitution) -> Result<f64, KineticError> {
         let w = check_w_nonneg("w", w)?;
-        finite(
-            "Gamma",
-            24.0 * e.one_minus() * self.nu * self.g * w * w * w / SQRT_PI,
-        )
+        finite("Gamma", self.gamma_kernel(w, e))
     }
 
     /// χ² = [6(1−e) − 5π𝔽²(S/P)²/(2E)]/(2𝓜), eq. (4.10).
@@ -116,13 +158,7 @@ impl Coefficients {
     /// [`KineticError::OutOfRange`] (`stress_ratio`); [`KineticError::Overflow`] (`chi2`).
     pub fn chi_squared(&self, e: Restitution, stress_ratio: f64) -> Result<f64, KineticError> {
         let r = check_finite("stress_ratio", stress_ratio)?;
-        let gf = self.g + 0.25;
-        // 𝔽²/E = (G𝔽)²/(G²E), 1/𝓜 = G²/(G²𝓜)
-        let f2_over_e = gf * gf / self.g2_e;
-        finite(
-            "chi2",
-            0.5 * self.inv_m() * (6.0 * e.one_minus() - 2.5 * PI * f2_over_e * r * r),
-        )
+        finite("chi2", self.chi2_kernel(e, r))
     }
 
     /// ν' = (−ν cos φ − 8G𝔽Hνw²)/(w²(1 + 4G + 4ν dG/dν)), eq. (4.12); with cos φ = 1 and
@@ -137,11 +173,7 @@ impl Coefficients {
         let w = check_positive("w", w, "(0, inf), finite")?;
         let hh = check_finite("H", big_h)?;
         let c = check_cos_phi(cos_phi)?;
-        let w2 = w * w;
-        let p = 4.0 * self.g + 1.0;
-        // 8G𝔽 = 2(4G + 1)
-        let num = -self.nu * c - 2.0 * p * hh * self.nu * w2;
-        finite("dnu_dy", num / (w2 * (p + 4.0 * self.nu * self.dg)))
+        finite("dnu_dy", self.dnu_kernel(w, hh, c))
     }
 
     /// ν₀' of eq. (6.30): [`Self::dnu_dy`] with cos φ = 1 and w² = 𝒯₀.
@@ -178,11 +210,7 @@ impl Coefficients {
         let hh = check_finite("H", big_h)?;
         let c = check_cos_phi(cos_phi)?;
         let chi2 = self.chi_squared(e, stress_ratio)?;
-        let h = self.h;
-        finite(
-            "dH_dy",
-            (1.0 - 2.0 * h) * hh * c / ((4.0 * self.g + 1.0) * w * w) - (4.0 * h + 1.0) * hh * hh + chi2,
-        )
+        finite("dH_dy", self.dh_kernel(w, hh, c, chi2))
     }
 
     /// H₀' for the quasi-steady layer on a sieve, eq. (6.29) **with the sign of the
@@ -222,7 +250,7 @@ pub struct ColumnSlopes {
 }
 
 impl Coefficients {
-    /// ν', H', u', Γ and P of the incline column at once: the same arithmetic as
+    /// ν', H', u', Γ and P of the incline column at once: the same kernels as
     /// [`Self::dnu_dy`], [`Self::dh_dy`], [`Self::du_dy`], [`Self::dissipation`] and
     /// [`Self::pressure`] (the results are identical), with the inputs validated once and
     /// one finiteness test, for the right-hand side of the column ODE.
@@ -245,19 +273,12 @@ impl Coefficients {
         let hh = check_finite("H", big_h)?;
         let c = check_cos_phi(cos_phi)?;
         let r = check_finite("stress_ratio", stress_ratio)?;
-        let w2 = w * w;
-        let p = 4.0 * self.g + 1.0;
-        let dnu_dy = (-self.nu * c - 2.0 * p * hh * self.nu * w2) / (w2 * (p + 4.0 * self.nu * self.dg));
-        let gf = self.g + 0.25;
-        let f2_over_e = gf * gf / self.g2_e;
-        let chi2 = 0.5 * self.inv_m() * (6.0 * e.one_minus() - 2.5 * PI * f2_over_e * r * r);
-        let h = self.h;
-        let dh_dy =
-            (1.0 - 2.0 * h) * hh * c / ((4.0 * self.g + 1.0) * w * w) - (4.0 * h + 1.0) * hh * hh + chi2;
-        let f_over_e = self.g * (self.g + 0.25) / self.g2_e;
-        let du_dy = 2.5 * SQRT_PI * w * r * f_over_e;
-        let dissipation = 24.0 * e.one_minus() * self.nu * self.g * w * w * w / SQRT_PI;
-        let pressure = self.nu * (4.0 * self.g + 1.0) * w * w;
+        let dnu_dy = self.dnu_kernel(w, hh, c);
+        let chi2 = self.chi2_kernel(e, r);
+        let dh_dy = self.dh_kernel(w, hh, c, chi2);
+        let du_dy = self.du_kernel(w, r);
+        let dissipation = self.gamma_kernel(w, e);
+        let pressure = self.p_kernel(w);
         let s = ColumnSlopes {
             dnu_dy,
             dh_dy,
