@@ -1251,19 +1251,18 @@ fn fig4_9() -> Result<Table, FigureError> {
         ));
     }
     // The independent route: the crossings of the continuation's branch with m = 6.6, each
-    // refined by Brent at that m_t. Both are Brent roots (to x_tol) of the same deterministic
-    // residual, so each lies within x_tol·max(1, w) + 2ε|w| of the one sign change: they
-    // agree to twice that, 4·x_tol·max(1, w) with margin.
+    // refined by Brent at that m_t (to x_tol·max(1, w) + 2ε|w| of the residual's sign change).
+    // Model::solve's root is within its reported error (`w_top_error`, the secant step from
+    // the accepted shot) of the same sign change, so they agree to that plus 4·x_tol·max(1, w).
     let branch = incline_branch(id, &model)?;
     let on_branch: Vec<BranchFlow> = branch
         .flows_at(&model, MT_49)
         .map_err(|e| fail(id, format!("continuation: {e}")))?;
     let x_tol = model.solver_record().root.x_tol;
     let agree = on_branch.len() == flows.solutions.len()
-        && on_branch
-            .iter()
-            .zip(&flows.solutions)
-            .all(|(b, s)| (b.w_top - s.scalars.w_top).abs() <= 4.0 * x_tol * s.scalars.w_top.max(1.0));
+        && on_branch.iter().zip(&flows.solutions).all(|(b, s)| {
+            (b.w_top - s.scalars.w_top).abs() <= 4.0 * x_tol * s.scalars.w_top.max(1.0) + s.root.w_top_error
+        });
     if !agree {
         return Err(fail(
             id,
@@ -1282,10 +1281,9 @@ fn fig4_9() -> Result<Table, FigureError> {
         params.push((
             ["branch #1", "branch #2", "branch #3"][k],
             format!(
-                "w_top {:.6e}, the crossing of the continuation branch with m_t = 6.6 (equals #{} to 4 x_tol = {:e})",
+                "w_top {:.6e}, the crossing of the continuation branch with m_t = 6.6 (equals #{} to 4 x_tol + its w_top_error)",
                 b.w_top,
                 k + 1,
-                4.0 * x_tol
             ),
         ));
     }

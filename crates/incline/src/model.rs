@@ -333,15 +333,11 @@ impl Model {
         100.0 * ((w2 / c) * (1.0 + mass * c / (nu_top * w2)).ln() + mass / self.nu_m + 1.0)
     }
 
-    /// ν from the logit state x = ln(ν/(ν_m − ν)), and ν_m − ν.
+    /// ν from the logit state x = ln(ν/(ν_m − ν)), and ν_m − ν
+    /// ([`kinetic::JenkinsRichman::from_logit`]).
     #[inline]
     pub(crate) fn nu_of(&self, x: f64) -> (f64, f64) {
-        // One exponential, of −|x| (never overflows): ν_m/(1 + e^{−x}) and ν_m e^{−x}/(1 + e^{−x})
-        // for x ≥ 0, the mirror for x < 0; both to full relative accuracy.
-        let e = (-x.abs()).exp();
-        let big = self.nu_m / (1.0 + e);
-        let small = big * e;
-        if x >= 0.0 { (big, small) } else { (small, big) }
+        self.closure.from_logit(x)
     }
 
     /// The initial state at the free surface: ν = ν_top, w = w_top, H = 0, integrals 0.
@@ -450,7 +446,7 @@ impl Model {
         self.core_residual(w_top, m_t, &self.record.scan_ode, &self.scan_boundary)
     }
 
-    fn core_residual(
+    pub(crate) fn core_residual(
         &self,
         w_top: f64,
         m_t: f64,
@@ -603,20 +599,26 @@ struct CoreRhs {
 /// The core derivatives at depth z (d/dz = −d/dY).
 #[inline]
 fn core_rhs(m: &Model, target_mass: f64, z: f64, y: &[f64]) -> Result<CoreRhs, InclineError> {
-    let (nu, gap) = m.nu_of(y[0]);
-    if gap.is_nan() || gap <= PACKING_GUARD * 1e-3 * m.nu_m {
+    // From the logit directly: no `powf` (the closure's most expensive step). It fails only at
+    // a NaN or an x where ν rounds to ν_m.
+    let co = m
+        .closure
+        .eval_logit(y[0])
+        .ok()
+        .filter(|c| c.t() > PACKING_GUARD * 1e-3);
+    let Some(co) = co else {
         // A trial step far past the guard event; the integrator cannot continue here.
         return Err(InclineError::ReachedPacking {
             depth: z,
-            nu,
+            nu: m.nu_of(y[0]).0,
             nu_m: m.nu_m,
             mass: y[3],
             target: target_mass,
         });
-    }
+    };
+    let (nu, gap) = (co.nu(), m.nu_m * co.t());
     let w = y[1].exp();
     let h = y[2];
-    let co = m.closure.eval(nu)?;
     let slopes = co.column_slopes(w, h, m.cos_phi, m.e, m.tan_phi)?;
     // dx/dν = 1/ν + 1/(ν_m − ν) = ν_m/(ν(ν_m − ν)).
     let dx = -slopes.dnu_dy * (m.nu_m / (nu * gap));

@@ -4,7 +4,11 @@
 use rayon::prelude::*;
 use serde::Serialize;
 use solve::ode::Method;
-use solve::root::{RootConfig, ScanConfig, find_root, find_root_from, scan_adaptive_batch, secant_polish};
+use solve::ode::OdeConfig;
+use solve::root::{
+    RootConfig, ScanConfig, accept_pairs, find_root, find_root_from, paired_polish, scan_adaptive_batch,
+    secant_pair_step,
+};
 
 use crate::InclineError;
 use crate::model::{BaseState, Model, N_STATE, Shot, SolverRecord};
@@ -189,13 +193,19 @@ impl Solution {
     }
 }
 
-/// The secant polish stops when its step is below this many ODE rtol (relative to w_top):
-/// the residual is computed to about rtol and w_top to a few rtol (measured against the
-/// accurate preset: 2e-10 at rtol 1e-9), and the returned iterate is far better than the
-/// step (superlinear convergence).
+/// The final paired rounds accept a candidate whose secant step is below this many ODE rtol
+/// (relative to w_top): the residual is computed to about rtol and w_top to a few rtol
+/// (measured against the accurate preset: 2e-10 at rtol 1e-9).
 const POLISH_REL_TOL: f64 = 10.0;
-/// Most residual evaluations of the secant polish before falling back to Brent.
-const POLISH_ITERATIONS: usize = 6;
+/// Most residual evaluations of each paired stage before falling back to Brent.
+const POLISH_ITERATIONS: usize = 8;
+/// The coarse paired stage (at scan tolerance) stops at an estimated error of this many scan
+/// rtol: the scan-tolerance residual locates w_top to about 1e-3 (its noise divided by its
+/// slope, measured on the Chapter 4 scenes), no better.
+const COARSE_REL_TOL: f64 = 10.0;
+/// First offset of the coarse stage, relative to w_top: well inside the fine scan spacing
+/// (27 %), where the chord's root lands within a few per cent.
+const COARSE_FIRST_OFFSET: f64 = 0.01;
 
 /// A root refined from a scan bracket.
 struct Refined {
@@ -203,6 +213,8 @@ struct Refined {
     evaluations: usize,
     error: f64,
     method: &'static str,
+    /// The full shot at `w_top` and its base, where the refinement made it.
+    shot: Option<(Shot, BaseState)>,
 }
 
 /// The scan halves an interval where ln|r| deviates from a power law in w_top by more than
@@ -323,8 +335,12 @@ impl Model {
             .refine_bracket(m_t, (lo, hi), r_lo, r_hi, widen)
             .map_err(|e| e.to_string())?;
         let w = refined.w_top;
-        // The full shot (with the quadratures) at the root: the same steps and residual.
-        let (shot, base) = self.residual_for_holdup(w, m_t).map_err(|e| e.to_string())?;
+        // The full shot (with the quadratures) at the root, unless the refinement made it:
+        // the same steps and residual as the core.
+        let (shot, base) = match refined.shot {
+            Some(s) => s,
+            None => self.residual_for_holdup(w, m_t).map_err(|e| e.to_string())?,
+        };
         let ends = r_lo
             .unwrap_or(f64::INFINITY)
             .abs()
@@ -459,13 +475,20 @@ impl Model {
         }
     }
 
-    /// The root in a scan bracket at the preset's tolerances. With looser scan tolerances:
-    /// Brent with the scan's ODE settings first (cheap; its end values are the scan's), then
-    /// a secant polish with the preset's from that root, with the scan bracket's secant slope
-    /// (converged when the step is below `root.x_tol + 10·rtol·w_top`,
-    /// [`POLISH_REL_TOL`]). If the polish leaves the bracket or does not converge, Brent with the
-    /// preset's settings on brackets around the coarse root (10, 100, 1000 times the scan
-    /// rtol wide) and then on the scan bracket widened by up to two grid spacings.
+    /// The root in a scan bracket at the preset's tolerances. With looser scan tolerances, a
+    /// ladder of paired secant rounds (each round's two shots on the machine's cores; the
+    /// result does not depend on the number of threads):
+    /// 1. from the root of the scan bracket's chord, rounds at scan tolerance to an estimated
+    ///    error of [`COARSE_REL_TOL`] scan rtol (Brent at scan tolerance if they fail);
+    /// 2. one round at the geometric mean of the scan's and the preset's rtol (a predictor:
+    ///    it cuts the error from about 1e-3 to about 1e-6, so that step 3 needs two rounds);
+    /// 3. rounds at the preset's tolerances whose candidate is a full shot, accepted when the
+    ///    secant step from it is below `root.x_tol + 10·rtol·w_top` ([`POLISH_REL_TOL`]); that
+    ///    step is the reported error, and the accepted shot is the solution.
+    ///
+    /// If step 3 leaves the bracket or does not converge, Brent with the preset's settings on
+    /// brackets around the coarse root (10, 100, 1000 times the scan rtol wide) and then on
+    /// the scan bracket widened by up to two grid spacings.
     fn refine_bracket(
         &self,
         m_t: f64,
@@ -482,6 +505,7 @@ impl Model {
                 evaluations: 1,
                 error: 0.0,
                 method: "exact",
+                shot: None,
             });
         }
         let scan_ode = self.record.scan_ode;
@@ -491,41 +515,92 @@ impl Model {
             (r_lo, r_hi, scan_ode.method)
             && scan_ode != self.record.ode
         {
-            // A failure here (e.g. a scan-tolerance shot reaching the packing guard) only
-            // skips to the brackets below.
-            if let Ok(coarse) = find_root_from(
-                |w| self.scan_residual(w, m_t),
-                (lo, fa),
-                (hi, fb),
-                &RootConfig {
-                    x_tol: scan_rtol * lo,
-                    ..self.record.root
-                },
+            let pairs = |ode: OdeConfig| {
+                move |[x0, x1]: [f64; 2]| {
+                    let (a, b) = rayon::join(
+                        || self.core_residual(x0, m_t, &ode, &self.scan_boundary),
+                        || self.core_residual(x1, m_t, &ode, &self.scan_boundary),
+                    );
+                    [a, b]
+                }
+            };
+            let cfg = RootConfig {
+                max_iterations: POLISH_ITERATIONS,
+                ..self.record.root
+            };
+            // A failure at scan tolerance (e.g. a shot reaching the packing guard) only skips
+            // to the brackets below.
+            let chord = (lo - fa * (hi - lo) / (fb - fa)).clamp(lo, hi);
+            let coarse = match paired_polish(
+                pairs(scan_ode),
+                chord,
+                COARSE_FIRST_OFFSET * chord,
+                (lo, hi),
+                COARSE_REL_TOL * scan_rtol,
+                &cfg,
             ) {
-                spent += coarse.iterations;
+                Ok(p) => Ok((p.x, p.evaluations)),
+                Err(_) => find_root_from(
+                    |w| self.scan_residual(w, m_t),
+                    (lo, fa),
+                    (hi, fb),
+                    &RootConfig {
+                        x_tol: COARSE_REL_TOL * scan_rtol * lo,
+                        ..self.record.root
+                    },
+                )
+                .map(|r| (r.x, r.iterations)),
+            };
+            if let Ok((coarse_x, coarse_evaluations)) = coarse {
+                spent += coarse_evaluations;
                 let rtol = match self.record.ode.method {
                     Method::DormandPrince { rtol, .. } => rtol,
                     Method::Rk4 { .. } => 0.0,
                 };
-                let polish = secant_polish(
-                    &mut residual,
-                    coarse.x,
-                    // The chord of the scan bracket (its values are at scan tolerance).
-                    (fb - fa) / (hi - lo),
-                    widen(lo, hi, 1.0),
-                    POLISH_REL_TOL * rtol,
-                    &RootConfig {
-                        max_iterations: POLISH_ITERATIONS,
-                        ..self.record.root
-                    },
-                );
-                match polish {
-                    Ok(p) => {
+                let bounds = widen(lo, hi, 1.0);
+                // The predictor round: skipped for RK4 or a preset no tighter than the scan.
+                let (start, offset) = match self.record.ode.method {
+                    Method::DormandPrince {
+                        initial_step,
+                        max_steps,
+                        ..
+                    } if rtol < scan_rtol => {
+                        let mid = (scan_rtol * rtol).sqrt();
+                        let rung = OdeConfig {
+                            method: Method::DormandPrince {
+                                rtol: mid,
+                                atol: mid,
+                                initial_step,
+                                max_steps,
+                            },
+                        };
+                        match secant_pair_step(pairs(rung), coarse_x, scan_rtol * coarse_x, bounds) {
+                            Ok(step) => {
+                                spent += 2;
+                                (step.next, 10.0 * mid * step.next)
+                            }
+                            Err(_) => (coarse_x, scan_rtol * coarse_x),
+                        }
+                    }
+                    _ => (coarse_x, scan_rtol * coarse_x),
+                };
+                let full_and_core = |x0: f64, x1: f64| {
+                    rayon::join(
+                        || {
+                            self.residual_for_holdup(x0, m_t)
+                                .map(|(shot, base)| (base.residual, (shot, base)))
+                        },
+                        || self.holdup_residual(x1, m_t),
+                    )
+                };
+                match accept_pairs(full_and_core, start, offset, bounds, POLISH_REL_TOL * rtol, &cfg) {
+                    Ok(a) => {
                         return Ok(Refined {
-                            w_top: p.x,
-                            evaluations: spent + p.evaluations,
-                            error: p.step,
+                            w_top: a.x,
+                            evaluations: spent + a.evaluations,
+                            error: a.step,
                             method: "secant",
+                            shot: Some(a.payload),
                         });
                     }
                     Err(solve::SolveError::System(e)) => return Err(e),
@@ -534,8 +609,8 @@ impl Model {
                 let mut delta = 10.0 * scan_rtol;
                 for _ in 0..3 {
                     candidates.push((
-                        (coarse.x * (1.0 - delta)).max(lo),
-                        (coarse.x * (1.0 + delta)).min(hi),
+                        (coarse_x * (1.0 - delta)).max(lo),
+                        (coarse_x * (1.0 + delta)).min(hi),
                     ));
                     delta *= 10.0;
                 }
@@ -553,6 +628,7 @@ impl Model {
                         evaluations: spent + r.evaluations,
                         error: r.bracket.1 - r.bracket.0,
                         method: "brent",
+                        shot: None,
                     });
                 }
                 Err(e @ solve::SolveError::NoBracket { .. }) => {

@@ -80,6 +80,10 @@ impl JenkinsRichman {
     ///
     /// # Errors
     /// [`KineticError::OutOfRange`] (`nu`) for NaN, ±∞ or a value outside [0, ν_m).
+    ///
+    /// Inlined so that a caller needing only some coefficients (the column's right-hand side)
+    /// lets the compiler drop the rest (10 % of a shot's instructions).
+    #[inline(always)]
     pub fn eval(&self, nu: f64) -> Result<Coefficients, KineticError> {
         if !(nu.is_finite() && nu >= 0.0 && nu < self.nu_m) {
             return Err(KineticError::OutOfRange {
@@ -92,8 +96,54 @@ impl JenkinsRichman {
         // ν_m − ν is exact for ν ≥ ν_m/2 (Sterbenz), so t keeps full relative accuracy next to
         // the packing singularity; ν < ν_m makes it ≥ about 2⁻⁵³, hence g₀ ≤ about 1e40.
         let t = (self.nu_m - nu) / self.nu_m;
+        Ok(self.coefficients(nu, t, t.powf(self.exponent)))
+    }
+
+    /// ν and ν_m − ν at the logit x = ln(ν/(ν_m − ν)) (the state of a column integrated from
+    /// a dilute free surface to packing, where ν and ν_m − ν both span many decades): one
+    /// exponential, of −|x| (it never overflows), and both results to full relative accuracy.
+    /// ±∞ give (ν_m, 0) and (0, ν_m); NaN gives NaN.
+    #[must_use]
+    #[inline]
+    pub fn from_logit(&self, x: f64) -> (f64, f64) {
+        let e = (-x.abs()).exp();
+        let big = self.nu_m / (1.0 + e);
+        let small = big * e;
+        if x >= 0.0 { (big, small) } else { (small, big) }
+    }
+
+    /// [`Self::eval`] at the logit x = ln(ν/(ν_m − ν)) ([`Self::from_logit`]), without the
+    /// `powf`: ln t = ln(1 − ν/ν_m) = −(max(x, 0) + ln(1 + e^{−|x|})) is exact to rounding for
+    /// every x, so 1/g₀ = exp((5ν_m/2)·ln t) costs an `ln_1p` and an `exp` (together about
+    /// half a `powf`) and agrees with [`Self::eval`] at ν(x) to a few ulps of 1/g₀ per unit
+    /// of |ln t| (tested).
+    ///
+    /// # Errors
+    /// [`KineticError::OutOfRange`] (`x`) for NaN, ±∞ or an x so large that ν rounds to ν_m
+    /// (above about 36.7).
+    #[inline(always)]
+    pub fn eval_logit(&self, x: f64) -> Result<Coefficients, KineticError> {
+        // As `from_logit`, with e kept for ln t (`exp` is not a pure function to the
+        // compiler, so a second call would not be merged).
+        let e = (-x.abs()).exp();
+        let big = self.nu_m / (1.0 + e);
+        let small = big * e;
+        let (nu, gap) = if x >= 0.0 { (big, small) } else { (small, big) };
+        if !(x.is_finite() && gap > 0.0 && nu < self.nu_m) {
+            return Err(KineticError::OutOfRange {
+                name: "x",
+                value: x,
+                range: "finite, with nu = nu_m/(1 + e^-x) < nu_m",
+            });
+        }
+        let ln_t = -(x.max(0.0) + e.ln_1p());
+        Ok(self.coefficients(nu, gap / self.nu_m, (self.exponent * ln_t).exp()))
+    }
+
+    /// The coefficients at ν from t = 1 − ν/ν_m and 1/g₀ = t^{5ν_m/2}.
+    #[inline(always)]
+    fn coefficients(&self, nu: f64, t: f64, inv_g0: f64) -> Coefficients {
         let inv_t = 1.0 / t;
-        let inv_g0 = t.powf(self.exponent);
         let g0 = 1.0 / inv_g0;
         let g = nu * g0;
         // a = ν G'/G = 1 + 5ν/(2t); d(ν/t)/dν = 1/t².
@@ -128,8 +178,9 @@ impl JenkinsRichman {
         let h = 0.5 * a * b * inv_c;
         let dh = (0.5 * (da * b + a * db) - h * dc) * inv_c;
 
-        Ok(Coefficients {
+        Coefficients {
             nu,
+            t,
             inv_g0,
             g0,
             dg0,
@@ -142,7 +193,7 @@ impl JenkinsRichman {
             dg2_m,
             h,
             dh,
-        })
+        }
     }
 }
 
@@ -155,6 +206,8 @@ impl JenkinsRichman {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Coefficients {
     pub(crate) nu: f64,
+    /// 1 − ν/ν_m.
+    pub(crate) t: f64,
     /// ν/G = 1/g₀ = (1 − ν/ν_m)^{5ν_m/2}, finite and = 1 at ν = 0.
     pub(crate) inv_g0: f64,
     pub(crate) g0: f64,
@@ -179,6 +232,14 @@ impl Coefficients {
     #[inline]
     pub fn nu(&self) -> f64 {
         self.nu
+    }
+
+    /// t = 1 − ν/ν_m, the relative distance from packing (full relative accuracy next to
+    /// packing).
+    #[must_use]
+    #[inline]
+    pub fn t(&self) -> f64 {
+        self.t
     }
 
     /// G(ν) = ν/(1 − ν/ν_m)^{5ν_m/2} and dG/dν (the dG/dν of eq. (4.12)), eq. (2.9).

@@ -261,6 +261,7 @@ impl Coefficients {
     /// # Errors
     /// [`KineticError::OutOfRange`] (`w`, `H`, `cos_phi`, `stress_ratio`);
     /// [`KineticError::Overflow`] (`column slopes`) if any result is not finite.
+    #[inline]
     pub fn column_slopes(
         &self,
         w: f64,

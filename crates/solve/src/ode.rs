@@ -283,8 +283,36 @@ fn finite<const N: usize>(y: &[f64; N]) -> bool {
     y.iter().all(|v| v.is_finite())
 }
 
-fn axpy<const N: usize>(y: &[f64; N], h: f64, terms: &[(f64, &[f64; N])]) -> [f64; N] {
-    std::array::from_fn(|j| y[j] + h * terms.iter().map(|(c, k)| c * k[j]).sum::<f64>())
+/// h·Σ c_m k_m, summed in the order of the terms (fixed-size loops the compiler unrolls and
+/// vectorizes).
+#[inline(always)]
+fn combine<const N: usize, const M: usize>(h: f64, c: [f64; M], k: [&[f64; N]; M]) -> [f64; N] {
+    let mut acc = [0.0; N];
+    for (cm, km) in c.iter().zip(k) {
+        for (a, kj) in acc.iter_mut().zip(km) {
+            *a += cm * kj;
+        }
+    }
+    for a in &mut acc {
+        *a *= h;
+    }
+    acc
+}
+
+/// y + h·Σ c_m k_m, summed in the order of the terms.
+#[inline(always)]
+fn axpy<const N: usize, const M: usize>(y: &[f64; N], h: f64, c: [f64; M], k: [&[f64; N]; M]) -> [f64; N] {
+    let mut acc = [0.0; N];
+    for (cm, km) in c.iter().zip(k) {
+        for (a, kj) in acc.iter_mut().zip(km) {
+            *a += cm * kj;
+        }
+    }
+    let mut out = *y;
+    for (o, a) in out.iter_mut().zip(acc) {
+        *o += h * a;
+    }
+    out
 }
 
 /// Integrate from x0 toward x_end (x_end may be < x0).
@@ -444,7 +472,7 @@ impl<const N: usize, S: OdeSystem<N>> Ctx<'_, N, S> {
             0.01 * d0 / d1
         }
         .min(span);
-        let y1 = axpy(y0, dir * h0, &[(1.0, f0)]);
+        let y1 = axpy(y0, dir * h0, [1.0], [f0]);
         let Some(f1) = self.f(x0 + dir * h0, &y1)? else {
             return Ok(h0);
         };
@@ -514,9 +542,7 @@ impl<const N: usize, S: OdeSystem<N>> Ctx<'_, N, S> {
                 continue;
             };
             let _ = k2; // b2 = 0 in DOPRI5: k2 enters neither the solution nor the estimate.
-            let est: [f64; N] = std::array::from_fn(|j| {
-                h * (E1 * k1[j] + E3 * k3[j] + E4 * k4[j] + E5 * k5[j] + E6 * k6[j] + E7 * k7[j])
-            });
+            let est = combine(h, [E1, E3, E4, E5, E6, E7], [&k1, &k3, &k4, &k5, &k6, &k7]);
             let err = if N == 0 {
                 0.0
             } else {
@@ -549,9 +575,7 @@ impl<const N: usize, S: OdeSystem<N>> Ctx<'_, N, S> {
             steps += 1;
             err_sum += est.iter().fold(0.0_f64, |m, e| m.max(e.abs()));
             let dense_output = || -> [[f64; N]; 5] {
-                let dense: [f64; N] = std::array::from_fn(|j| {
-                    h * (D1 * k1[j] + D3 * k3[j] + D4 * k4[j] + D5 * k5[j] + D6 * k6[j] + D7 * k7[j])
-                });
+                let dense = combine(h, [D1, D3, D4, D5, D6, D7], [&k1, &k3, &k4, &k5, &k6, &k7]);
                 let ydiff: [f64; N] = std::array::from_fn(|j| y5[j] - y[j]);
                 let bspl: [f64; N] = std::array::from_fn(|j| h * k1[j] - ydiff[j]);
                 [
@@ -644,18 +668,15 @@ impl<const N: usize, S: OdeSystem<N>> Ctx<'_, N, S> {
                 }
             };
         }
-        let k2 = stage!(x + C2 * h, axpy(y, h, &[(A21, k1)]));
-        let k3 = stage!(x + C3 * h, axpy(y, h, &[(A31, k1), (A32, &k2)]));
-        let k4 = stage!(x + C4 * h, axpy(y, h, &[(A41, k1), (A42, &k2), (A43, &k3)]));
-        let k5 = stage!(
-            x + C5 * h,
-            axpy(y, h, &[(A51, k1), (A52, &k2), (A53, &k3), (A54, &k4)])
-        );
+        let k2 = stage!(x + C2 * h, axpy(y, h, [A21], [k1]));
+        let k3 = stage!(x + C3 * h, axpy(y, h, [A31, A32], [k1, &k2]));
+        let k4 = stage!(x + C4 * h, axpy(y, h, [A41, A42, A43], [k1, &k2, &k3]));
+        let k5 = stage!(x + C5 * h, axpy(y, h, [A51, A52, A53, A54], [k1, &k2, &k3, &k4]));
         let k6 = stage!(
             x + h,
-            axpy(y, h, &[(A61, k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)])
+            axpy(y, h, [A61, A62, A63, A64, A65], [k1, &k2, &k3, &k4, &k5])
         );
-        let y5 = axpy(y, h, &[(A71, k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)]);
+        let y5 = axpy(y, h, [A71, A73, A74, A75, A76], [k1, &k3, &k4, &k5, &k6]);
         if !finite(&y5) {
             return Ok(None);
         }
@@ -671,10 +692,10 @@ impl<const N: usize, S: OdeSystem<N>> Ctx<'_, N, S> {
         k1: &[f64; N],
         h: f64,
     ) -> Result<[f64; N], SolveError<S::Error>> {
-        let k2 = self.f_req(x + 0.5 * h, &axpy(y, 0.5 * h, &[(1.0, k1)]))?;
-        let k3 = self.f_req(x + 0.5 * h, &axpy(y, 0.5 * h, &[(1.0, &k2)]))?;
-        let k4 = self.f_req(x + h, &axpy(y, h, &[(1.0, &k3)]))?;
-        let y1 = axpy(y, h / 6.0, &[(1.0, k1), (2.0, &k2), (2.0, &k3), (1.0, &k4)]);
+        let k2 = self.f_req(x + 0.5 * h, &axpy(y, 0.5 * h, [1.0], [k1]))?;
+        let k3 = self.f_req(x + 0.5 * h, &axpy(y, 0.5 * h, [1.0], [&k2]))?;
+        let k4 = self.f_req(x + h, &axpy(y, h, [1.0], [&k3]))?;
+        let y1 = axpy(y, h / 6.0, [1.0, 2.0, 2.0, 1.0], [k1, &k2, &k3, &k4]);
         if finite(&y1) {
             Ok(y1)
         } else {

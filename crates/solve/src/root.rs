@@ -586,49 +586,152 @@ impl<E> AdaptiveScan<E> {
     }
 }
 
-/// A root polished by [`secant_polish`].
+/// One round of a paired secant ([`secant_pair_step`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PairStep {
+    /// The root of the chord through the two evaluated points.
+    pub next: f64,
+    /// The two points evaluated, the first being the iterate.
+    pub points: [f64; 2],
+    /// f at the two points.
+    pub values: [f64; 2],
+}
+
+impl PairStep {
+    /// |next − points\[i\]|, the step from evaluated point i.
+    #[must_use]
+    pub fn step_from(&self, i: usize) -> f64 {
+        (self.next - self.points[i]).abs()
+    }
+
+    /// The step from the evaluated point nearest to `next`.
+    #[must_use]
+    pub fn step(&self) -> f64 {
+        self.step_from(0).min(self.step_from(1))
+    }
+}
+
+/// The points of one paired round: x and x + h, the offset taken on the other side where it
+/// would leave [lo, hi].
+fn pair_points<E>(x: f64, h: f64, (lo, hi): (f64, f64)) -> Result<[f64; 2], SolveError<E>> {
+    let x1 = if (lo..=hi).contains(&(x + h)) {
+        x + h
+    } else {
+        x - h
+    };
+    if !(lo..=hi).contains(&x1) || x1 == x {
+        return Err(SolveError::LeftInterval { x: x1, lo, hi });
+    }
+    Ok([x, x1])
+}
+
+/// The root of the chord through the evaluated pair, inside [lo, hi]; an exact zero at a point
+/// is that point.
+fn pair_chord<E>(
+    points: [f64; 2],
+    values: [Result<f64, E>; 2],
+    (lo, hi): (f64, f64),
+) -> Result<PairStep, SolveError<E>> {
+    let mut fs = [0.0; 2];
+    for ((v, r), xi) in fs.iter_mut().zip(values).zip(points) {
+        *v = r.map_err(SolveError::System)?;
+        if !v.is_finite() {
+            return Err(SolveError::NonFinite { x: xi });
+        }
+    }
+    let ([x0, x1], [f0, f1]) = (points, fs);
+    let next = if f0 == 0.0 {
+        x0
+    } else if f1 == 0.0 {
+        x1
+    } else if f1 == f0 {
+        return Err(SolveError::LeftInterval { x: x1, lo, hi });
+    } else {
+        x1 - f1 * (x1 - x0) / (f1 - f0)
+    };
+    if !next.is_finite() || next < lo || next > hi {
+        return Err(SolveError::LeftInterval { x: next, lo, hi });
+    }
+    Ok(PairStep {
+        next,
+        points,
+        values: fs,
+    })
+}
+
+/// One round of a paired secant: f at x and at x + h evaluated together (`f` receives both
+/// points, so that the caller can evaluate them in parallel; the offset is taken on the other
+/// side where x + h would leave [lo, hi]), and the root of the chord through the two. With
+/// |h| about the error of x, the next iterate's error is about c·e·|e − h| (c = f''/2f'):
+/// quadratic, like Newton's method, at the cost of one evaluation on two cores.
+///
+/// # Errors
+/// `InvalidConfig` for a non-finite or zero `h` or an `x` outside [lo, hi]; `LeftInterval`
+/// when the chord is flat or its root leaves [lo, hi]; `NonFinite`, `System` from f.
+pub fn secant_pair_step<E, F: FnOnce([f64; 2]) -> [Result<f64, E>; 2]>(
+    f: F,
+    x: f64,
+    h: f64,
+    bounds: (f64, f64),
+) -> Result<PairStep, SolveError<E>> {
+    check_pair_start(x, h, bounds).map_err(SolveError::widen)?;
+    let points = pair_points(x, h, bounds)?;
+    pair_chord(points, f(points), bounds)
+}
+
+fn check_pair_start(x: f64, h: f64, (lo, hi): (f64, f64)) -> Result<(), SolveError<Infallible>> {
+    check(h.is_finite() && h != 0.0, "h", h, "finite, non-zero")?;
+    check(
+        lo.is_finite() && hi.is_finite() && lo <= x && x <= hi,
+        "x",
+        x,
+        "inside [lo, hi], both finite",
+    )
+}
+
+/// The offset of the next round: a tenth of the last step (so that the pair nearly brackets
+/// the next iterate's error), at least `floor`, in the direction of the last step.
+fn next_offset(step: &PairStep, floor: f64) -> f64 {
+    let near = if step.step_from(0) <= step.step_from(1) {
+        step.points[0]
+    } else {
+        step.points[1]
+    };
+    (0.1 * step.step()).max(floor).copysign(step.next - near)
+}
+
+/// A root polished by [`paired_polish`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Polished {
-    /// The last iterate.
+    /// The last chord root (not evaluated).
     pub x: f64,
-    /// f at the iterate before the last (the last iterate is not evaluated: the caller
-    /// evaluates it with whatever else it needs there).
-    pub f_previous: f64,
-    /// |last step|: the error estimate of `x` (superlinear convergence makes it an upper
-    /// bound once the iteration converges).
+    /// The error estimate of `x`: the last step, or the bound ρ/(1 − ρ)·step of a contraction
+    /// with rate ρ (the ratio of the last two steps) where that is smaller.
     pub step: f64,
     /// Evaluations of f done.
     pub evaluations: usize,
 }
 
-/// Secant iteration on f from `x0` with a first slope estimate `slope` (e.g. the secant of a
-/// cheaper approximation of f across a bracket), confined to [lo, hi]: the polish of a root
-/// already located to a few digits, cheaper than a bracketing method when each evaluation
-/// is costly. Converged when the step is at most `x_tol + rel_tol·|x|` (`x_tol` of `cfg`;
-/// `rel_tol` the accuracy f itself is computed to); the converged iterate is returned
-/// unevaluated.
+/// Paired secant rounds ([`secant_pair_step`]) from `x0` with first offset `h0` until the
+/// error estimate of the next iterate ([`Polished::step`]) is at most `x_tol + rel_tol·|x|`
+/// (`x_tol` of `cfg`; `rel_tol` about the accuracy f is computed to); later offsets follow
+/// `next_offset` with floor 10·(x_tol + rel_tol·|x|), so that the noise of f does not
+/// dominate a chord. The converged iterate is returned unevaluated: a predictor for a more
+/// accurate f.
 ///
 /// # Errors
-/// `InvalidConfig` for bad settings or a non-finite or zero `slope`; `LeftInterval` when an
-/// iterate leaves [lo, hi] or the secant is flat;
-/// `NotConverged` after `cfg.max_iterations` evaluations; `NonFinite`, `System` from f. Any
-/// of these means: fall back to a bracketing method.
-pub fn secant_polish<E, F: FnMut(f64) -> Result<f64, E>>(
+/// As [`secant_pair_step`]; `InvalidConfig` for bad settings; `NotConverged` when the next
+/// round would exceed `cfg.max_iterations` evaluations. Any of these means: fall back to a
+/// bracketing method.
+pub fn paired_polish<E, F: FnMut([f64; 2]) -> [Result<f64, E>; 2]>(
     mut f: F,
     x0: f64,
-    slope: f64,
-    (lo, hi): (f64, f64),
+    h0: f64,
+    bounds: (f64, f64),
     rel_tol: f64,
     cfg: &RootConfig,
 ) -> Result<Polished, SolveError<E>> {
     cfg.validate().map_err(SolveError::widen)?;
-    check(
-        slope.is_finite() && slope != 0.0,
-        "slope",
-        slope,
-        "finite, non-zero",
-    )
-    .map_err(SolveError::widen)?;
     check(
         rel_tol.is_finite() && rel_tol >= 0.0,
         "rel_tol",
@@ -636,59 +739,112 @@ pub fn secant_polish<E, F: FnMut(f64) -> Result<f64, E>>(
         "finite, >= 0",
     )
     .map_err(SolveError::widen)?;
-    check(
-        lo.is_finite() && hi.is_finite() && lo <= x0 && x0 <= hi,
-        "x0",
-        x0,
-        "inside [lo, hi], both finite",
-    )
-    .map_err(SolveError::widen)?;
-    let mut eval = |x: f64| -> Result<f64, SolveError<E>> {
-        let v = f(x).map_err(SolveError::System)?;
-        if v.is_finite() {
-            Ok(v)
-        } else {
-            Err(SolveError::NonFinite { x })
-        }
-    };
-    let (mut x, mut fx) = (x0, eval(x0)?);
-    let mut s = slope;
-    let mut evaluations = 1;
+    let (mut x, mut h) = (x0, h0);
+    let mut evaluations = 0;
+    let mut last_step: Option<f64> = None;
+    let mut last_f = f64::NAN;
     loop {
-        if fx == 0.0 {
+        if evaluations + 2 > cfg.max_iterations {
+            return Err(SolveError::NotConverged {
+                iterations: evaluations,
+                residual: last_f,
+            });
+        }
+        let round = secant_pair_step(&mut f, x, h, bounds)?;
+        evaluations += 2;
+        let step = round.step();
+        let estimate = match last_step {
+            Some(prev) if step < prev => {
+                let rho = step / prev;
+                step.min(rho / (1.0 - rho) * step)
+            }
+            _ => step,
+        };
+        let tol = cfg.x_tol + rel_tol * round.next.abs();
+        if estimate <= tol {
             return Ok(Polished {
-                x,
-                f_previous: fx,
-                step: 0.0,
+                x: round.next,
+                step: estimate,
                 evaluations,
             });
         }
-        let next = x - fx / s;
-        let step = (next - x).abs();
-        if !next.is_finite() || next < lo || next > hi {
-            return Err(SolveError::LeftInterval { x: next, lo, hi });
+        last_step = Some(step);
+        last_f = round.values[0];
+        h = next_offset(&round, 10.0 * tol);
+        x = round.next;
+    }
+}
+
+/// A root accepted by [`accept_pairs`]: an evaluated point and what its evaluation produced.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Accepted<T> {
+    /// The accepted point.
+    pub x: f64,
+    /// f there.
+    pub f: f64,
+    /// What the evaluation of `x` produced besides f (e.g. a whole solution).
+    pub payload: T,
+    /// |x − root of the chord through x and its partner|: the a-posteriori error estimate of
+    /// `x` (a secant step from a pair much closer together than the step itself).
+    pub step: f64,
+    /// Evaluations of f done (candidates and partners).
+    pub evaluations: usize,
+}
+
+/// Paired secant rounds that end on an evaluated point: each round evaluates the iterate x
+/// as a candidate (`f` returns its value and a payload, e.g. the full solution there) together
+/// with a partner x + h (value only), and accepts x when the chord's root is within
+/// `x_tol + rel_tol·|x|` of it; otherwise the chord's root is the next candidate. Offsets
+/// follow `next_offset` with floor 10·(x_tol + rel_tol·|x|). The caller gets the accepted
+/// candidate's payload, so no further evaluation at the root is needed.
+///
+/// # Errors
+/// As [`paired_polish`].
+pub fn accept_pairs<T, E, F: FnMut(f64, f64) -> (Result<(f64, T), E>, Result<f64, E>)>(
+    mut f: F,
+    x0: f64,
+    h0: f64,
+    bounds: (f64, f64),
+    rel_tol: f64,
+    cfg: &RootConfig,
+) -> Result<Accepted<T>, SolveError<E>> {
+    cfg.validate().map_err(SolveError::widen)?;
+    check(
+        rel_tol.is_finite() && rel_tol >= 0.0,
+        "rel_tol",
+        rel_tol,
+        "finite, >= 0",
+    )
+    .map_err(SolveError::widen)?;
+    let (mut x, mut h) = (x0, h0);
+    let mut evaluations = 0;
+    let mut last_f = f64::NAN;
+    loop {
+        if evaluations + 2 > cfg.max_iterations {
+            return Err(SolveError::NotConverged {
+                iterations: evaluations,
+                residual: last_f,
+            });
         }
-        if step <= cfg.x_tol + rel_tol * next.abs() {
-            return Ok(Polished {
-                x: next,
-                f_previous: fx,
+        check_pair_start(x, h, bounds).map_err(SolveError::widen)?;
+        let points = pair_points(x, h, bounds)?;
+        let (candidate, partner) = f(points[0], points[1]);
+        evaluations += 2;
+        let (fx, payload) = candidate.map_err(SolveError::System)?;
+        let round = pair_chord(points, [Ok(fx), partner], bounds)?;
+        let step = round.step_from(0);
+        let tol = cfg.x_tol + rel_tol * x.abs();
+        if step <= tol {
+            return Ok(Accepted {
+                x,
+                f: fx,
+                payload,
                 step,
                 evaluations,
             });
         }
-        if evaluations >= cfg.max_iterations {
-            return Err(SolveError::NotConverged {
-                iterations: evaluations,
-                residual: fx,
-            });
-        }
-        let fn_ = eval(next)?;
-        evaluations += 1;
-        if fn_ == fx {
-            return Err(SolveError::LeftInterval { x: next, lo, hi });
-        }
-        s = (fn_ - fx) / (next - x);
-        x = next;
-        fx = fn_;
+        last_f = fx;
+        h = next_offset(&round, 10.0 * tol);
+        x = round.next;
     }
 }

@@ -4,6 +4,7 @@ mod common;
 mod cs;
 mod derivatives;
 mod errors;
+mod logit;
 mod odes;
 mod perf;
 mod props;

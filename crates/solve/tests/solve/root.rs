@@ -171,7 +171,8 @@ mod adaptive {
     use super::ok;
     use solve::SolveError;
     use solve::root::{
-        RootConfig, ScanConfig, find_root, find_root_from, scan_adaptive, scan_brackets, secant_polish,
+        RootConfig, ScanConfig, accept_pairs, find_root, find_root_from, paired_polish, scan_adaptive,
+        scan_brackets, secant_pair_step,
     };
     use std::cell::Cell;
 
@@ -331,45 +332,157 @@ mod adaptive {
         ));
     }
 
-    /// The polish converges superlinearly from a root known to 1e-4 with a slope 30 % off:
-    /// the returned iterate is within its own step of the root, in a handful of evaluations.
+    const ROOT: f64 = 0.686_300_791_5;
+
+    /// A smooth test function with a simple root at ROOT, curvature ratio f''/2f' ≈ −1.9.
+    fn f(x: f64) -> Result<f64, std::convert::Infallible> {
+        Ok((-(x - ROOT) * 3.0).exp_m1() * (1.0 + x * x))
+    }
+
+    fn both(
+        mut g: impl FnMut(f64) -> Result<f64, std::convert::Infallible>,
+    ) -> impl FnMut([f64; 2]) -> [Result<f64, std::convert::Infallible>; 2] {
+        move |[a, b]| [g(a), g(b)]
+    }
+
+    /// One paired round: exact on a line; on a parabola the new error is c·e·(e − h) with
+    /// c = f''/(2f') (the chord's error), to rounding.
     #[test]
-    fn secant_polish_converges_and_reports_its_step() {
-        let root = 0.686_300_791_5;
-        let f = |x: f64| Ok::<f64, std::convert::Infallible>((-(x - root) * 3.0).exp_m1() * (1.0 + x * x));
-        let c = RootConfig::default();
-        let p = secant_polish(
-            f,
-            root * (1.0 + 1e-4),
-            -3.0 * 1.3 * (1.0 + root * root),
-            (0.5, 0.9),
-            1e-12,
-            &c,
-        )
-        .unwrap();
+    fn secant_pair_step_is_the_chord_root() {
+        let line = |x: f64| Ok::<f64, std::convert::Infallible>(2.0 * (x - 0.3));
+        let s = secant_pair_step(both(line), 0.5, 0.01, (0.0, 1.0)).unwrap();
+        assert!((s.next - 0.3).abs() <= 4.0 * f64::EPSILON, "{}", s.next);
+        assert_eq!(s.points, [0.5, 0.51]);
+        // f = (x − r) + k(x − r)²: chord root error k·e·(e + h)/(1 + k(2e + h)) for the points
+        // r + e, r + e + h.
+        let (r, k) = (0.4, 0.7);
+        let para = move |x: f64| Ok::<f64, std::convert::Infallible>((x - r) + k * (x - r) * (x - r));
+        let (e, h) = (1e-2, 3e-3);
+        let s = secant_pair_step(both(para), r + e, h, (0.0, 1.0)).unwrap();
+        let predicted = k * e * (e + h) / (1.0 + k * (2.0 * e + h));
         assert!(
-            (p.x - root).abs() <= p.step.max(4.0 * f64::EPSILON),
-            "{} {:e}",
-            p.x,
-            p.step
+            ((s.next - r) - predicted).abs() <= 1e-15,
+            "{} vs {predicted}",
+            s.next - r
         );
-        assert!(p.evaluations <= 5, "{} evaluations", p.evaluations);
-        // Out of the interval: LeftInterval; bad slope: InvalidConfig; budget: NotConverged.
+        // The offset flips side at the boundary; a flat chord or bad input is refused.
+        let s = secant_pair_step(both(line), 0.995, 0.01, (0.0, 1.0)).unwrap();
+        assert_eq!(s.points[1], 0.995 - 0.01);
+        let flat = |_x: f64| Ok::<f64, std::convert::Infallible>(1.0);
         assert!(matches!(
-            secant_polish(f, 0.89, 1e-3, (0.5, 0.9), 1e-12, &c),
+            secant_pair_step(both(flat), 0.5, 0.01, (0.0, 1.0)),
             Err(SolveError::LeftInterval { .. })
         ));
         assert!(matches!(
-            secant_polish(f, 0.7, 0.0, (0.5, 0.9), 1e-12, &c),
-            Err(SolveError::InvalidConfig { name: "slope", .. })
+            secant_pair_step(both(line), 0.5, 0.0, (0.0, 1.0)),
+            Err(SolveError::InvalidConfig { name: "h", .. })
+        ));
+        assert!(matches!(
+            secant_pair_step(both(line), 1.5, 0.1, (0.0, 1.0)),
+            Err(SolveError::InvalidConfig { name: "x", .. })
+        ));
+    }
+
+    /// Paired rounds converge quadratically from a root known to 1e-3: the returned iterate is
+    /// within its error estimate of the root, in two or three rounds; failures are typed.
+    #[test]
+    fn paired_polish_converges_and_bounds_its_error() {
+        let c = RootConfig::default();
+        for start in [ROOT * (1.0 + 1e-3), ROOT * (1.0 - 1e-2)] {
+            let mut calls = 0;
+            let p = paired_polish(
+                |xs: [f64; 2]| {
+                    calls += 1;
+                    [f(xs[0]), f(xs[1])]
+                },
+                start,
+                1e-4 * start,
+                (0.5, 0.9),
+                1e-12,
+                &c,
+            )
+            .unwrap();
+            assert!(
+                (p.x - ROOT).abs() <= p.step.max(4.0 * f64::EPSILON),
+                "{} {:e}",
+                p.x,
+                p.step
+            );
+            assert!(p.step <= c.x_tol + 1e-12 * p.x.abs(), "{:e}", p.step);
+            assert_eq!(p.evaluations, 2 * calls);
+            assert!(calls <= 4, "{calls} rounds from {start}");
+        }
+        assert!(matches!(
+            paired_polish(both(f), 0.85, 1e-3, (0.8, 0.9), 1e-12, &c),
+            Err(SolveError::LeftInterval { .. })
         ));
         let one = RootConfig {
-            max_iterations: 1,
+            max_iterations: 2,
             ..c
         };
         assert!(matches!(
-            secant_polish(f, 0.7, -3.0, (0.5, 0.9), 1e-12, &one),
-            Err(SolveError::NotConverged { .. })
+            paired_polish(both(f), 0.7, 1e-3, (0.5, 0.9), 1e-15, &one),
+            Err(SolveError::NotConverged { iterations: 2, .. })
+        ));
+    }
+
+    /// The accepted point is an evaluated candidate whose payload comes back with it; its
+    /// reported step bounds its true error (the secant from a much closer pair), and it is at
+    /// most the tolerance. The partner never becomes the answer.
+    #[test]
+    fn accept_pairs_returns_an_evaluated_candidate() {
+        let c = RootConfig::default();
+        let mut candidates = Vec::new();
+        let a = accept_pairs(
+            |x0: f64, x1: f64| {
+                candidates.push(x0);
+                (f(x0).map(|v| (v, x0.to_bits())), f(x1))
+            },
+            ROOT * (1.0 + 3e-4),
+            1e-5,
+            (0.5, 0.9),
+            1e-10,
+            &c,
+        )
+        .unwrap();
+        assert_eq!(a.payload, a.x.to_bits());
+        assert_eq!(candidates.last(), Some(&a.x));
+        assert_eq!(a.evaluations, 2 * candidates.len());
+        assert!(a.step <= c.x_tol + 1e-10 * a.x, "{:e}", a.step);
+        let err = (a.x - ROOT).abs();
+        assert!(
+            err <= 2.0 * a.step + 4.0 * f64::EPSILON,
+            "error {err:e} vs step {:e}",
+            a.step
+        );
+        assert!(candidates.len() <= 3, "{} rounds", candidates.len());
+        // A candidate exactly at the root is accepted at once with step 0.
+        let line = |x: f64| Ok::<f64, std::convert::Infallible>(x - 0.5);
+        let a = accept_pairs(
+            |x0, x1| (line(x0).map(|v| (v, ())), line(x1)),
+            0.5,
+            1e-3,
+            (0.0, 1.0),
+            0.0,
+            &c,
+        )
+        .unwrap();
+        assert_eq!((a.x, a.step, a.evaluations), (0.5, 0.0, 2));
+        // The budget: NotConverged carries the last candidate's residual.
+        let one = RootConfig {
+            max_iterations: 3,
+            ..c
+        };
+        assert!(matches!(
+            accept_pairs(
+                |x0, x1| (f(x0).map(|v| (v, ())), f(x1)),
+                0.7,
+                1e-3,
+                (0.5, 0.9),
+                1e-15,
+                &one
+            ),
+            Err(SolveError::NotConverged { iterations: 2, .. })
         ));
     }
 }
