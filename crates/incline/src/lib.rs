@@ -143,7 +143,7 @@ impl Model {
         );
         let _ = writeln!(
             out,
-            "roots: Brent at scan tolerance, then secant polish (Brent fallback, x_tol = {:e}, max_iterations = {}) at the solver's; solutions kept if |energy balance residual| <= {:e}",
+            "roots: paired secant rounds (two shots at a time) at scan tolerance, at sqrt(scan rtol * rtol), then at the solver's until the full shot's secant step is below 10 rtol w_top (Brent fallback, x_tol = {:e}, max_iterations = {}); solutions kept if |energy balance residual| <= {:e}",
             r.root.x_tol, r.root.max_iterations, r.energy_tolerance
         );
         let _ = writeln!(

@@ -73,12 +73,14 @@ pub struct RootRecord {
     /// Residual evaluations spent refining the bracket, both stages (0 for an exact zero on
     /// the scan).
     pub iterations: usize,
-    /// Error estimate of the root: the final Brent bracket width, or the last secant step
-    /// (superlinear convergence makes it an upper bound). The ODE tolerance limits the
+    /// Error estimate of the root: the final Brent bracket width, or (method `"secant"`) the
+    /// secant step from the accepted shot to the root of the chord through it and its
+    /// partner, an a-posteriori estimate (the partner is much closer than the step, so the
+    /// chord's root is far more accurate than the step). The ODE tolerance limits the
     /// accuracy of the residual itself: see `docs/performance.md`.
     pub w_top_error: f64,
-    /// How the root was refined: `"secant"` (scan-tolerance Brent, then a secant polish at
-    /// the preset's tolerances), `"brent"` (Brent at the preset's tolerances), `"exact"` (a
+    /// How the root was refined: `"secant"` (paired secant rounds from scan to the preset's
+    /// tolerances, `Model::solve`), `"brent"` (Brent at the preset's tolerances), `"exact"` (a
     /// scan point with r = 0) or `"brent-on-column"` (prescribed w_top: Brent in the depth on the dense output of one
     /// shot; `w_top_error` is then the bracket width in depth).
     pub method: &'static str,
@@ -199,13 +201,26 @@ impl Solution {
 const POLISH_REL_TOL: f64 = 10.0;
 /// Most residual evaluations of each paired stage before falling back to Brent.
 const POLISH_ITERATIONS: usize = 8;
-/// The coarse paired stage (at scan tolerance) stops at an estimated error of this many scan
-/// rtol: the scan-tolerance residual locates w_top to about 1e-3 (its noise divided by its
-/// slope, measured on the Chapter 4 scenes), no better.
+/// The coarse stage (paired rounds at scan tolerance, or its Brent fall-back) stops at an
+/// estimated error of this many scan rtol (relative to w_top): the scan-tolerance residual
+/// locates w_top to about 1e-3 (its noise divided by its slope, measured on the Chapter 4
+/// scenes), no better.
 const COARSE_REL_TOL: f64 = 10.0;
 /// First offset of the coarse stage, relative to w_top: well inside the fine scan spacing
-/// (27 %), where the chord's root lands within a few per cent.
+/// (27 %), below the error of the chord's root (a few per cent).
 const COARSE_FIRST_OFFSET: f64 = 0.01;
+
+/// Runs `f` on a worker of the rayon pool (on the current thread if it is one already).
+/// Called from outside the pool, every `rayon::join` and parallel iterator of a solve would
+/// be injected into the pool and the caller woken afterwards (about 9 µs each on the 2-core
+/// VM); from inside, a join costs about 1.5 µs (docs/performance.md).
+fn in_pool<R: Send>(f: impl FnOnce() -> R + Send) -> R {
+    if rayon::current_thread_index().is_some() {
+        f()
+    } else {
+        rayon::scope(|_| f())
+    }
+}
 
 /// A root refined from a scan bracket.
 struct Refined {
@@ -224,19 +239,20 @@ pub const SCAN_BEND: f64 = 0.5;
 
 impl Model {
     /// Every steady flow of the scene (§4.3): with a prescribed hold-up, scan w_top over the
-    /// scene's range for sign changes of the base residual and refine each (Brent); with a
-    /// prescribed w_top, every depth (down to hold-up m_max) where the base residual changes
-    /// sign along the column.
+    /// scene's range for sign changes of the base residual and refine each (paired secant
+    /// rounds, [`Self::solve_near`]'s refinement); with a prescribed w_top, every depth (down
+    /// to hold-up m_max) where the base residual changes sign along the column. Runs on the
+    /// rayon pool (see `in_pool`).
     ///
     /// # Errors
     /// [`InclineError::NoSteadyState`] (with the range searched) or [`InclineError::NoBase`]
     /// when there is none; [`InclineError::Indeterminate`] when the residual vanishes
     /// identically.
     pub fn solve(&self) -> Result<SteadyFlows, InclineError> {
-        match self.target {
+        in_pool(|| match self.target {
             Target::Holdup(m_t) => self.solve_holdup(m_t),
             Target::TopTemperature { w_top, m_max } => self.solve_top(w_top, m_max),
-        }
+        })
     }
 
     fn solve_holdup(&self, m_t: f64) -> Result<SteadyFlows, InclineError> {
@@ -366,7 +382,7 @@ impl Model {
     /// continuation, where a neighbouring solution is known: no scan, a bracket search
     /// outward from `w_guess` at scan tolerances (factors q = 1.05, q², q⁴, … on both sides,
     /// inside `solver.w_top_min..w_top_max`), then the refinement and checks of
-    /// [`Model::solve`] (scan-tolerance Brent, secant polish at the preset's tolerances,
+    /// [`Model::solve`] (paired secant rounds from scan to the preset's tolerances,
     /// energy balance). The nearest sign change is taken; other flows farther away are not
     /// looked for (use [`Model::solve`] for all of them).
     ///
@@ -377,6 +393,10 @@ impl Model {
     /// [`InclineError::Rejected`] when the root found there
     /// fails a check (the reason is given).
     pub fn solve_near(&self, w_guess: f64) -> Result<Solution, InclineError> {
+        in_pool(|| self.solve_near_in_pool(w_guess))
+    }
+
+    fn solve_near_in_pool(&self, w_guess: f64) -> Result<Solution, InclineError> {
         let m_t = match self.target {
             Target::Holdup(m_t) => m_t,
             Target::TopTemperature { w_top, .. } => {
@@ -478,10 +498,12 @@ impl Model {
     /// The root in a scan bracket at the preset's tolerances. With looser scan tolerances, a
     /// ladder of paired secant rounds (each round's two shots on the machine's cores; the
     /// result does not depend on the number of threads):
-    /// 1. from the root of the scan bracket's chord, rounds at scan tolerance to an estimated
-    ///    error of [`COARSE_REL_TOL`] scan rtol (Brent at scan tolerance if they fail);
-    /// 2. one round at the geometric mean of the scan's and the preset's rtol (a predictor:
-    ///    it cuts the error from about 1e-3 to about 1e-6, so that step 3 needs two rounds);
+    /// 1. from the root of the scan bracket's chord (a few per cent off), rounds at scan
+    ///    tolerance until the estimated error is [`COARSE_REL_TOL`] scan rtol (about 1e-3, the
+    ///    scan residual's own accuracy in w_top; one round where the residual is nearly
+    ///    linear, more where it is strongly curved; Brent at scan tolerance if they fail);
+    /// 2. one round at the geometric mean of the scan's and the preset's rtol (to about 1e-5,
+    ///    so that step 3 needs two rounds: one to move, one to confirm);
     /// 3. rounds at the preset's tolerances whose candidate is a full shot, accepted when the
     ///    secant step from it is below `root.x_tol + 10·rtol·w_top` ([`POLISH_REL_TOL`]); that
     ///    step is the reported error, and the accepted shot is the solution.

@@ -31,8 +31,8 @@ pub enum SolveError<E> {
         /// f(b).
         fb: f64,
     },
-    /// An open iteration (the secant polish) stepped to `x` outside [lo, hi], or stalled on a
-    /// flat secant (`x` is then the iterate where it stalled).
+    /// An open iteration (a paired secant round) stepped to `x` outside [lo, hi], or stalled
+    /// on a flat chord (`x` is then the point where it stalled).
     #[error("iterate {x} left [{lo}, {hi}] (or the secant is flat there)")]
     LeftInterval {
         /// The iterate.
