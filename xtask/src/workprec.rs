@@ -398,7 +398,7 @@ fn table(out: &mut String, rows: &[Result<Row, (String, String)>], reference: &S
 }
 
 /// The cost breakdown of a solve (scene 3): the scan shots at the scan tolerance, summed over
-/// the scan's own samples; the root refinement and the final full shots.
+/// the scan's own samples; the root refinement (its accepted candidate is the full shot).
 fn breakdown(
     out: &mut String,
     rows: &[Result<Row, (String, String)>],
@@ -406,7 +406,7 @@ fn breakdown(
     timer: &Timer,
 ) -> Result<()> {
     out.push_str(
-        "| preset | solve, 1 thread | solve, default threads (table above) | scan samples (evaluable) | Σ scan shots (core, scan tol.) | root evaluations | final full shots | rest: refinement + checks (by difference) | core residual at root: scan tol. / preset tol. | solve / core residual at root (preset tol.) |\n\
+        "| preset | solve, 1 thread | solve, default threads (table above) | scan samples (evaluable) | Σ scan shots (core, scan tol.) | root evaluations | rest: refinement + checks (by difference) | core residual at root: scan tol. / preset tol. | full shot at root | solve / core residual at root (preset tol.) |\n\
          |---|---|---|---|---|---|---|---|---|---|\n",
     );
     for (k, row) in rows.iter().flatten().enumerate() {
@@ -433,12 +433,10 @@ fn breakdown(
         let w_root = row.sol().scalars.w_top;
         let core_scan = timer.best_of(|| scan_model.scan_residual(w_root, m_t))?;
         let evaluations: usize = row.flows.solutions.iter().map(|s| s.root.iterations).sum();
-        let n_sol = row.flows.solutions.len();
-        let finals = n_sol as f64 * row.shot.best;
-        let rest = row.solve.best - scan_sum - finals;
+        let rest = row.solve.best - scan_sum;
         let _ = writeln!(
             out,
-            "| {} | {} | {} | {} ({evaluable}) | {} ({:.0} %; {} sweeps) | {evaluations} | {n_sol} × {} = {} | {} ({:.0} %) | {} / {} | {:.0} |",
+            "| {} | {} | {} | {} ({evaluable}) | {} ({:.0} %; {} sweeps) | {evaluations} | {} ({:.0} %) | {} / {} | {} | {:.0} |",
             row.label,
             ms(row.solve.best),
             parallel.get(k).map_or("—".to_string(), |t| ms(*t)),
@@ -446,12 +444,11 @@ fn breakdown(
             ms(scan_sum),
             100.0 * scan_sum / row.solve.best,
             sweep.n,
-            ms(row.shot.best),
-            ms(finals),
             ms(rest),
             100.0 * rest / row.solve.best,
             ms(core_scan.best),
             ms(row.core.best),
+            ms(row.shot.best),
             row.solve.best / row.core.best,
         );
     }
@@ -641,7 +638,7 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
          horizontal bed). Row *check*: accurate preset at rtol = {:e}, atol = {:e}; its difference from the \
          reference estimates the reference's own error. *steps / RHS*: accepted steps and right-hand-side \
          evaluations of the full shot at the root. *root (evals)*: `root.method` and `root.iterations` (residual \
-         evaluations of the refinement, both stages). RK4 rows use the default preset's root tolerance and ξ-rule.\n\n",
+         evaluations of the refinement, all stages). RK4 rows use the default preset's root tolerance and ξ-rule.\n\n",
         if quick { " --quick" } else { "" },
         cpu_model(),
         timer.min_time,
@@ -660,9 +657,10 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
          The scan evaluates the core residual at the scan tolerance (rtol = atol = max(preset rtol, \
          `solver.scan_rtol` = 1e-4), i.e. the same for every preset, and the default ξ-rule where the preset's is the adaptive one of `accurate`: `Model::scan_residual`) on its samples (`flows.scan`); Σ scan shots \
          re-evaluates exactly those samples with those settings (per-sample best over repeated sweeps). Root \
-         evaluations are `root.iterations` summed over the solutions (scan-tolerance Brent plus the secant polish at \
-         the preset's tolerances); one full shot per solution follows; the rest (refinement, energy-balance check, \
-         assembly) is the difference. The solve evaluates each scan pass in parallel (rayon), so this table is \
+         evaluations are `root.iterations` summed over the solutions: the paired secant rounds (two shots each) at \
+         scan tolerance, the predictor pair at √(scan rtol·rtol), and the rounds at the preset's tolerances, whose \
+         candidate is the full shot (the accepted one is the solution); the rest (that refinement, energy-balance \
+         check, assembly) is the difference. The solve evaluates each scan pass in parallel (rayon), so this table is \
          measured in a child process with `RAYON_NUM_THREADS=1` (sequential solve: the parts add up); the \
          default-threads column repeats the solve times of the table above (machine threads, load permitting).\n\n",
     );

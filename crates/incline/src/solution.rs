@@ -70,8 +70,8 @@ pub struct RootRecord {
     pub bracket: (f64, f64),
     /// The final residual r = H − w'_(4.22)/w at the base.
     pub residual: f64,
-    /// Residual evaluations spent refining the bracket, both stages (0 for an exact zero on
-    /// the scan).
+    /// Residual evaluations spent refining the bracket, all stages (two per paired round; 0
+    /// for an exact zero on the scan).
     pub iterations: usize,
     /// Error estimate of the root: the final Brent bracket width, or (method `"secant"`) the
     /// secant step from the accepted shot to the root of the chord through it and its
