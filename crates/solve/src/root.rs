@@ -689,6 +689,29 @@ fn check_pair_start(x: f64, h: f64, (lo, hi): (f64, f64)) -> Result<(), SolveErr
     )
 }
 
+/// The settings of the paired iterations: `cfg` valid, `rel_tol` finite and ≥ 0.
+fn check_pair_settings(cfg: &RootConfig, rel_tol: f64) -> Result<(), SolveError<Infallible>> {
+    cfg.validate()?;
+    check(
+        rel_tol.is_finite() && rel_tol >= 0.0,
+        "rel_tol",
+        rel_tol,
+        "finite, >= 0",
+    )
+}
+
+/// `NotConverged` (with the last residual) when another round of two evaluations would
+/// exceed `cfg.max_iterations`.
+fn check_budget<E>(evaluations: usize, cfg: &RootConfig, last_f: f64) -> Result<(), SolveError<E>> {
+    if evaluations + 2 > cfg.max_iterations {
+        return Err(SolveError::NotConverged {
+            iterations: evaluations,
+            residual: last_f,
+        });
+    }
+    Ok(())
+}
+
 /// The offset of the next round: a tenth of the last step (so that the pair nearly brackets
 /// the next iterate's error), at least `floor`, in the direction of the last step.
 fn next_offset(step: &PairStep, floor: f64) -> f64 {
@@ -731,25 +754,13 @@ pub fn paired_polish<E, F: FnMut([f64; 2]) -> [Result<f64, E>; 2]>(
     rel_tol: f64,
     cfg: &RootConfig,
 ) -> Result<Polished, SolveError<E>> {
-    cfg.validate().map_err(SolveError::widen)?;
-    check(
-        rel_tol.is_finite() && rel_tol >= 0.0,
-        "rel_tol",
-        rel_tol,
-        "finite, >= 0",
-    )
-    .map_err(SolveError::widen)?;
+    check_pair_settings(cfg, rel_tol).map_err(SolveError::widen)?;
     let (mut x, mut h) = (x0, h0);
     let mut evaluations = 0;
     let mut last_step: Option<f64> = None;
     let mut last_f = f64::NAN;
     loop {
-        if evaluations + 2 > cfg.max_iterations {
-            return Err(SolveError::NotConverged {
-                iterations: evaluations,
-                residual: last_f,
-            });
-        }
+        check_budget(evaluations, cfg, last_f)?;
         let round = secant_pair_step(&mut f, x, h, bounds)?;
         evaluations += 2;
         let step = round.step();
@@ -808,24 +819,12 @@ pub fn accept_pairs<T, E, F: FnMut(f64, f64) -> (Result<(f64, T), E>, Result<f64
     rel_tol: f64,
     cfg: &RootConfig,
 ) -> Result<Accepted<T>, SolveError<E>> {
-    cfg.validate().map_err(SolveError::widen)?;
-    check(
-        rel_tol.is_finite() && rel_tol >= 0.0,
-        "rel_tol",
-        rel_tol,
-        "finite, >= 0",
-    )
-    .map_err(SolveError::widen)?;
+    check_pair_settings(cfg, rel_tol).map_err(SolveError::widen)?;
     let (mut x, mut h) = (x0, h0);
     let mut evaluations = 0;
     let mut last_f = f64::NAN;
     loop {
-        if evaluations + 2 > cfg.max_iterations {
-            return Err(SolveError::NotConverged {
-                iterations: evaluations,
-                residual: last_f,
-            });
-        }
+        check_budget(evaluations, cfg, last_f)?;
         check_pair_start(x, h, bounds).map_err(SolveError::widen)?;
         let points = pair_points(x, h, bounds)?;
         let (candidate, partner) = f(points[0], points[1]);
