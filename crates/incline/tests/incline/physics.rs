@@ -512,6 +512,64 @@ fn solve_near_finds_the_nearest_flow() {
     ));
 }
 
+/// The refinement's answer is an evaluated full shot whose reported `w_top_error` (the secant
+/// step from it to the root of the chord through it and a much closer partner) is its actual
+/// distance from the residual's root: an independent Brent root of the same preset-tolerance
+/// residual, to x_tol = 1e-15, lies that far away to 10 % (the chord's own error is
+/// c·e·|e − h| with the partner offset h ≤ e/10, and the residual is smooth at this scale: the
+/// ratio measured 0.999–1.001), plus 4·x_tol; and the error is within the acceptance tolerance
+/// x_tol + 10·rtol·w_top. Scenes: the vibrating incline of the benchmark, the horizontal bed
+/// of Fig 4.2, the three flows of Fig 4.9.
+#[test]
+fn the_accepted_root_is_within_its_reported_error() {
+    let aniso = StatisticalVibration {
+        alpha: 1.0,
+        vt2: 1.5,
+        vn2: 1.5,
+        vtau2: 0.0,
+        b12: 0.75,
+        ..Default::default()
+    };
+    let scenes = [
+        Scene::simple(0.9, 0.9, FRAC_PI_6, aniso, 13.5, 6.6),
+        Scene::simple(0.9, 0.9, FRAC_PI_6, normal(2.0, 3.0), 0.0, 5.0),
+        Scene::simple(0.9, 0.9, FRAC_PI_6, StatisticalVibration::default(), 13.5, 6.6),
+    ];
+    let tight = solve::root::RootConfig {
+        x_tol: 1e-15,
+        f_tol: 0.0,
+        max_iterations: 200,
+    };
+    let mut checked = 0;
+    for scene in &scenes {
+        let (m, flows) = solve(scene);
+        let m_t = scene.flow.m_t.unwrap();
+        let r = rtol(&m);
+        let x_tol = m.solver_record().root.x_tol;
+        for sol in &flows.unwrap().solutions {
+            assert_eq!(sol.root.method, "secant");
+            let (w, err) = (sol.scalars.w_top, sol.root.w_top_error);
+            assert!(err <= x_tol + 10.0 * r * w, "w_top {w}: error {err:e}");
+            let brent = solve::root::find_root(
+                |x| m.holdup_residual(x, m_t),
+                w * (1.0 - 1e-6),
+                w * (1.0 + 1e-6),
+                &tight,
+            )
+            .unwrap()
+            .x;
+            let bound = 2.0 * err + r * w + 4.0 * tight.x_tol;
+            assert!(
+                (w - brent).abs() <= bound,
+                "w_top {w} vs Brent {brent}: {:e} > {bound:e}",
+                (w - brent).abs()
+            );
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, 5);
+}
+
 /// The scan evaluates each pass on rayon's pool: one thread and many give the same flows,
 /// bit for bit.
 #[test]
