@@ -16,6 +16,19 @@ fn normal(alpha: f64, vn2: f64) -> StatisticalVibration {
     }
 }
 
+/// α = 1, V_t² = V_n² = 1.5, V_τ² = 0, b₁₂ = 0.75: the anisotropic vibration of the solve
+/// benchmark (b₁₂ ≠ 0, B₂₃ = 0).
+fn anisotropic() -> StatisticalVibration {
+    StatisticalVibration {
+        alpha: 1.0,
+        vt2: 1.5,
+        vn2: 1.5,
+        vtau2: 0.0,
+        b12: 0.75,
+        ..Default::default()
+    }
+}
+
 fn solve(scene: &Scene) -> (Model, Result<SteadyFlows, InclineError>) {
     let m = Model::new(scene).unwrap();
     let r = m.solve();
@@ -433,14 +446,7 @@ fn core_residual_equals_the_full_shot() {
 /// full accuracy) on scenes with one and three flows, none, and a deep cold bed.
 #[test]
 fn adaptive_scan_finds_the_fine_scans_flows() {
-    let aniso = StatisticalVibration {
-        alpha: 1.0,
-        vt2: 1.5,
-        vn2: 1.5,
-        vtau2: 0.0,
-        b12: 0.75,
-        ..Default::default()
-    };
+    let aniso = anisotropic();
     let scenes = [
         Scene::simple(0.9, 0.9, FRAC_PI_6, StatisticalVibration::default(), 13.5, 6.5),
         Scene::simple(0.9, 0.9, FRAC_PI_6, StatisticalVibration::default(), 13.5, 7.0),
@@ -522,14 +528,7 @@ fn solve_near_finds_the_nearest_flow() {
 /// of Fig 4.2, the three flows of Fig 4.9.
 #[test]
 fn the_accepted_root_is_within_its_reported_error() {
-    let aniso = StatisticalVibration {
-        alpha: 1.0,
-        vt2: 1.5,
-        vn2: 1.5,
-        vtau2: 0.0,
-        b12: 0.75,
-        ..Default::default()
-    };
+    let aniso = anisotropic();
     let scenes = [
         Scene::simple(0.9, 0.9, FRAC_PI_6, aniso, 13.5, 6.6),
         Scene::simple(0.9, 0.9, FRAC_PI_6, normal(2.0, 3.0), 0.0, 5.0),
