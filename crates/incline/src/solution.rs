@@ -537,6 +537,8 @@ impl Model {
             (r_lo, r_hi, scan_ode.method)
             && scan_ode != self.record.ode
         {
+            // The two predictor stages evaluate the core with the scan's ξ-rule (they only
+            // have to land near the root); the accepted rounds use the preset's.
             let pairs = |ode: OdeConfig| {
                 move |[x0, x1]: [f64; 2]| {
                     let (a, b) = rayon::join(
