@@ -475,6 +475,60 @@ fn adaptive_scan_finds_the_fine_scans_flows() {
     }
 }
 
+/// The same on seeded random scenes (xorshift, seed 12345: θ ∈ [0.2, 1.4], α ∈ {0, 0.5, 1, 2,
+/// 3}, a random split of V² = 3 with b₁₂ up to 0.9·V_tV_n, φ ∈ [0°, 16°] or 0, m_t ∈ {0.3, 1,
+/// 3, 6.6, 10}, e = e_w ∈ [0.8, 0.95]): the same number of flows, each w_top equal to 20·rtol
+/// (the acceptance tolerance 10·rtol of the paired rounds, and as much again for the
+/// residual's noise). Development: 380 such scenes, worst 8.2e-9.
+#[test]
+fn random_scenes_find_the_fine_scans_flows() {
+    let mut seed: u64 = 12345;
+    let mut rnd = || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut with_flows = 0;
+    for _ in 0..24 {
+        let theta = 0.2 + 1.2 * rnd();
+        let alpha = [0.0, 0.5, 1.0, 2.0, 3.0][(rnd() * 5.0) as usize];
+        let vn2 = 3.0 * rnd();
+        let vt2 = (3.0 - vn2) * rnd();
+        let b12 = (vt2 * vn2).sqrt() * (2.0 * rnd() - 1.0) * 0.9;
+        let vib = StatisticalVibration {
+            alpha,
+            vt2,
+            vn2,
+            vtau2: 3.0 - vn2 - vt2,
+            b12,
+            ..Default::default()
+        };
+        let phi = if rnd() < 0.2 { 0.0 } else { 16.0 * rnd() };
+        let m_t = [0.3, 1.0, 3.0, 6.6, 10.0][(rnd() * 5.0) as usize];
+        let e = 0.8 + 0.15 * rnd();
+        let scene = Scene::simple(e, e, theta, vib, phi, m_t);
+        let mut fine = scene.clone();
+        fine.solver.scan_stride = 1;
+        fine.solver.scan_rtol = 1e-9;
+        let flows = |sc: &Scene| -> Vec<f64> {
+            Model::new(sc)
+                .unwrap()
+                .solve()
+                .map(|f| f.solutions.iter().map(|x| x.scalars.w_top).collect())
+                .unwrap_or_default()
+        };
+        let (a, b) = (flows(&fine), flows(&scene));
+        assert_eq!(a.len(), b.len(), "{scene:?}: fine {a:?} vs {b:?}");
+        for (x, y) in a.iter().zip(&b) {
+            assert!((x / y - 1.0).abs() <= 2e-8, "{scene:?}: fine {a:?} vs {b:?}");
+        }
+        with_flows += usize::from(!a.is_empty());
+    }
+    // The seed gives scenes with and without flows (19 and 5 at the time of writing).
+    assert!(with_flows >= 10, "{with_flows} of 24 scenes have flows");
+}
+
 /// `solve_near` from a guess finds the flow `solve` finds (the same root to the preset's
 /// accuracy), each of the three at m_t = 6.6 from a guess next to it, and says why when it
 /// cannot.
