@@ -26,15 +26,21 @@ pub struct JenkinsRichman {
     nu_m: f64,
     /// The exponent 5ν_m/2 of eq. (2.9).
     exponent: f64,
+    /// 8·(5ν_m/2) when that is an integer ≤ 64 (ν_m = 0.65 gives 13): t^{5ν_m/2} is then a
+    /// product of t's integer power and square roots (`t_pow`).
+    eighths: Option<u32>,
+}
+
+/// 8·`exponent` if it is an integer ≤ 64.
+fn eighths_of(exponent: f64) -> Option<u32> {
+    let k = 8.0 * exponent;
+    (k.fract() == 0.0 && (1.0..=64.0).contains(&k)).then_some(k as u32)
 }
 
 impl Default for JenkinsRichman {
     /// ν_m = 0.65 ([`DEFAULT_NU_M`]), the value used throughout the dissertation.
     fn default() -> Self {
-        Self {
-            nu_m: DEFAULT_NU_M,
-            exponent: 2.5 * DEFAULT_NU_M,
-        }
+        Self::from_nu_m(DEFAULT_NU_M)
     }
 }
 
@@ -48,16 +54,45 @@ impl JenkinsRichman {
     /// [`KineticError::OutOfRange`] (`nu_m`) for NaN, ±∞ or a value outside (0, 1).
     pub fn new(nu_m: f64) -> Result<Self, KineticError> {
         if nu_m.is_finite() && nu_m > 0.0 && nu_m < 1.0 {
-            Ok(Self {
-                nu_m,
-                exponent: 2.5 * nu_m,
-            })
+            Ok(Self::from_nu_m(nu_m))
         } else {
             Err(KineticError::OutOfRange {
                 name: "nu_m",
                 value: nu_m,
                 range: "(0, 1)",
             })
+        }
+    }
+
+    fn from_nu_m(nu_m: f64) -> Self {
+        let exponent = 2.5 * nu_m;
+        Self {
+            nu_m,
+            exponent,
+            eighths: eighths_of(exponent),
+        }
+    }
+
+    /// t^{5ν_m/2} = 1/g₀ at t = 1 − ν/ν_m, eq. (2.9). Where 5ν_m/2 = k/8 (the dissertation's
+    /// ν_m = 0.65 gives 13/8): t^{⌊k/8⌋} times the square roots t^{1/2}, t^{1/4}, t^{1/8} the
+    /// binary digits of k mod 8 select — correctly rounded operations, so a few ulps at every
+    /// t, and several times cheaper than `powf` (tested against it); else `powf`.
+    #[inline(always)]
+    fn t_pow(&self, t: f64) -> f64 {
+        match self.eighths {
+            Some(k) => {
+                let s1 = t.sqrt();
+                let s2 = s1.sqrt();
+                let s3 = s2.sqrt();
+                let mut v = t.powi((k / 8) as i32);
+                for (bit, root) in [(4, s1), (2, s2), (1, s3)] {
+                    if (k % 8) & bit != 0 {
+                        v *= root;
+                    }
+                }
+                v
+            }
+            None => t.powf(self.exponent),
         }
     }
 
@@ -68,7 +103,8 @@ impl JenkinsRichman {
     }
 
     /// Every closure coefficient of §2.2, §3.2 and §4.1 and its ν-derivative at solid
-    /// fraction `nu`: one `powf`, a handful of divisions, no allocation.
+    /// fraction `nu`: one power t^{5ν_m/2} (`powf`, or three square roots for ν_m = 0.65), a
+    /// handful of divisions, no allocation.
     ///
     /// # Formula
     /// With t = 1 − ν/ν_m, g₀ = t^{−5ν_m/2} and G = ν g₀ (2.9):
@@ -96,7 +132,7 @@ impl JenkinsRichman {
         // ν_m − ν is exact for ν ≥ ν_m/2 (Sterbenz), so t keeps full relative accuracy next to
         // the packing singularity; ν < ν_m makes it ≥ about 2⁻⁵³, hence g₀ ≤ about 1e40.
         let t = (self.nu_m - nu) / self.nu_m;
-        Ok(self.coefficients(nu, t, t.powf(self.exponent)))
+        Ok(self.coefficients(nu, t, self.t_pow(t)))
     }
 
     /// ν and ν_m − ν at the logit x = ln(ν/(ν_m − ν)) (the state of a column integrated from
@@ -112,11 +148,12 @@ impl JenkinsRichman {
         if x >= 0.0 { (big, small) } else { (small, big) }
     }
 
-    /// [`Self::eval`] at the logit x = ln(ν/(ν_m − ν)) ([`Self::from_logit`]), without the
-    /// `powf`: ln t = ln(1 − ν/ν_m) = −(max(x, 0) + ln(1 + e^{−|x|})) is exact to rounding for
-    /// every x, so 1/g₀ = exp((5ν_m/2)·ln t) costs an `ln_1p` and an `exp` (together about
-    /// half a `powf`) and agrees with [`Self::eval`] at ν(x) to a few ulps of 1/g₀ per unit
-    /// of |ln t| (tested).
+    /// [`Self::eval`] at the logit x = ln(ν/(ν_m − ν)) ([`Self::from_logit`]), with t = 1 − ν/ν_m
+    /// from the exact gap. For ν_m = 0.65, t^{13/8} by square roots as in [`Self::eval`];
+    /// otherwise without `powf`: ln t = −(max(x, 0) + ln(1 + e^{−|x|})) is exact to rounding
+    /// for every x, so 1/g₀ = exp((5ν_m/2)·ln t) costs an `ln_1p` and an `exp` (together about
+    /// half a `powf`) and agrees with t^{5ν_m/2} to a few ulps per unit of (5ν_m/2)|ln t|
+    /// (tested).
     ///
     /// # Errors
     /// [`KineticError::OutOfRange`] (`x`) for NaN, ±∞ or an x so large that ν rounds to ν_m
@@ -136,8 +173,14 @@ impl JenkinsRichman {
                 range: "finite, with nu = nu_m/(1 + e^-x) < nu_m",
             });
         }
-        let ln_t = -(x.max(0.0) + e.ln_1p());
-        Ok(self.coefficients(nu, gap / self.nu_m, (self.exponent * ln_t).exp()))
+        let t = gap / self.nu_m;
+        let inv_g0 = if self.eighths.is_some() {
+            self.t_pow(t)
+        } else {
+            let ln_t = -(x.max(0.0) + e.ln_1p());
+            (self.exponent * ln_t).exp()
+        };
+        Ok(self.coefficients(nu, t, inv_g0))
     }
 
     /// The coefficients at ν from t = 1 − ν/ν_m and 1/g₀ = t^{5ν_m/2}.

@@ -11,7 +11,7 @@
 //! use kinetic::{JenkinsRichman, KineticError, Restitution};
 //!
 //! let closure = JenkinsRichman::default(); // ν_m = 0.65
-//! let c = closure.eval(0.3)?;              // one powf: G, G', G'', h, h' and the products
+//! let c = closure.eval(0.3)?;              // one power of t: G, G', G'', h, h' and the products
 //! let e = Restitution::new(0.9)?;
 //!
 //! // Eq. (4.4): P = 4νG𝔽w², and 4G𝔽 = 4G + 1 as in eq. (6.26).
