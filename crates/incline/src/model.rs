@@ -37,7 +37,7 @@
 
 use boundary::FlowState;
 use boundary::bumpy::BumpyBoundary;
-use kinetic::{Coefficients, ColumnSlopes, JenkinsRichman, Restitution};
+use kinetic::{Coefficients, JenkinsRichman, Restitution};
 use solve::ode::{Method, OdeConfig, OdeSystem, Trajectory, integrate, integrate_to_end};
 use solve::root::RootConfig;
 
@@ -588,17 +588,15 @@ pub(crate) struct Core<'a> {
     pub target_mass: f64,
 }
 
-/// Derivatives of the core components and what the quadratures need.
-struct CoreRhs {
-    d: [f64; 4],
-    nu: f64,
-    w: f64,
-    slopes: ColumnSlopes,
-}
-
-/// The core derivatives at depth z (d/dz = −d/dY).
-#[inline]
-fn core_rhs(m: &Model, target_mass: f64, z: f64, y: &[f64]) -> Result<CoreRhs, InclineError> {
+/// The closure at the state's ν (from its logit), with ν, ν_m − ν and w. Inlined into each
+/// right-hand side so that the coefficients it does not use are never computed.
+#[inline(always)]
+fn column_state(
+    m: &Model,
+    target_mass: f64,
+    z: f64,
+    y: &[f64],
+) -> Result<(Coefficients, f64, f64, f64), InclineError> {
     // From the logit directly: no `powf` (the closure's most expensive step). It fails only at
     // a NaN or an x where ν rounds to ν_m.
     let co = m
@@ -616,25 +614,27 @@ fn core_rhs(m: &Model, target_mass: f64, z: f64, y: &[f64]) -> Result<CoreRhs, I
             target: target_mass,
         });
     };
-    let (nu, gap) = (co.nu(), m.nu_m * co.t());
-    let w = y[1].exp();
-    let h = y[2];
-    let slopes = co.column_slopes(w, h, m.cos_phi, m.e, m.tan_phi)?;
+    Ok((co, co.nu(), m.nu_m * co.t(), y[1].exp()))
+}
+
+/// The core derivatives (d/dz = −d/dY) from ν' and H': logit ν, ln w, H, m.
+#[inline]
+fn core_derivatives(m: &Model, (nu, gap, h): (f64, f64, f64), dnu_dy: f64, dh_dy: f64) -> [f64; 4] {
     // dx/dν = 1/ν + 1/(ν_m − ν) = ν_m/(ν(ν_m − ν)).
-    let dx = -slopes.dnu_dy * (m.nu_m / (nu * gap));
-    Ok(CoreRhs {
-        d: [dx, -h, -slopes.dh_dy, nu],
-        nu,
-        w,
-        slopes,
-    })
+    let dx = -dnu_dy * (m.nu_m / (nu * gap));
+    [dx, -h, -dh_dy, nu]
 }
 
 impl OdeSystem<4> for Core<'_> {
     type Error = InclineError;
 
+    /// ν' and H' only ([`Coefficients::core_slopes`]): the same kernels, hence the same bits,
+    /// as the full column's.
     fn rhs(&self, z: f64, y: &[f64; 4]) -> Result<[f64; 4], InclineError> {
-        Ok(core_rhs(self.model, self.target_mass, z, y)?.d)
+        let m = self.model;
+        let (co, nu, gap, w) = column_state(m, self.target_mass, z, y)?;
+        let s = co.core_slopes(w, y[2], m.cos_phi, m.e, m.tan_phi)?;
+        Ok(core_derivatives(m, (nu, gap, y[2]), s.dnu_dy, s.dh_dy))
     }
 }
 
@@ -649,7 +649,9 @@ impl OdeSystem<N_STATE> for Column<'_> {
 
     fn rhs(&self, z: f64, y: &[f64; N_STATE]) -> Result<[f64; N_STATE], InclineError> {
         let m = self.model;
-        let CoreRhs { d, nu, w, slopes } = core_rhs(m, self.target_mass, z, y)?;
+        let (co, nu, gap, w) = column_state(m, self.target_mass, z, y)?;
+        let slopes = co.column_slopes(w, y[2], m.cos_phi, m.e, m.tan_phi)?;
+        let d = core_derivatives(m, (nu, gap, y[2]), slopes.dnu_dy, slopes.dh_dy);
         let (du, s_du) = if m.tan_phi == 0.0 {
             // Horizontal bed, §4.4: S = 0, u' = 0; no velocity ODE.
             (0.0, 0.0)

@@ -62,5 +62,5 @@ mod restitution;
 
 pub use closure::{Coefficients, DEFAULT_NU_M, JenkinsRichman, ValueAndSlope};
 pub use error::KineticError;
-pub use relations::ColumnSlopes;
+pub use relations::{ColumnSlopes, CoreSlopes};
 pub use restitution::Restitution;

@@ -249,18 +249,56 @@ pub struct ColumnSlopes {
     pub pressure: f64,
 }
 
+/// ν' and H' of the steady incline column at one point, from [`Coefficients::core_slopes`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CoreSlopes {
+    /// ν' of eq. (4.12).
+    pub dnu_dy: f64,
+    /// H' of eq. (4.9) with the sign of χ² corrected.
+    pub dh_dy: f64,
+}
+
 impl Coefficients {
-    /// ν', H', u', Γ and P of the incline column at once: the same kernels as
-    /// [`Self::dnu_dy`], [`Self::dh_dy`], [`Self::du_dy`], [`Self::dissipation`] and
-    /// [`Self::pressure`] (the results are identical), with the inputs validated once and
-    /// one finiteness test, for the right-hand side of the column ODE.
+    /// ν' and H' of the incline column: the two slopes the shooting needs to reach the
+    /// hold-up (u', Γ and P only feed quadratures, [`Self::column_slopes`]). The same kernels
+    /// as [`Self::dnu_dy`] and [`Self::dh_dy`] (identical results), the inputs validated once.
     ///
     /// # Domain
     /// `w` > 0, `big_h` = w'/w finite, `cos_phi` ∈ [0, 1], `stress_ratio` = S/P finite.
     ///
     /// # Errors
     /// [`KineticError::OutOfRange`] (`w`, `H`, `cos_phi`, `stress_ratio`);
-    /// [`KineticError::Overflow`] (`column slopes`) if any result is not finite.
+    /// [`KineticError::Overflow`] (`column slopes`) if ν', H' or χ² is not finite.
+    #[inline]
+    pub fn core_slopes(
+        &self,
+        w: f64,
+        big_h: f64,
+        cos_phi: f64,
+        e: Restitution,
+        stress_ratio: f64,
+    ) -> Result<CoreSlopes, KineticError> {
+        let w = check_positive("w", w, "(0, inf), finite")?;
+        let hh = check_finite("H", big_h)?;
+        let c = check_cos_phi(cos_phi)?;
+        let r = check_finite("stress_ratio", stress_ratio)?;
+        let dnu_dy = self.dnu_kernel(w, hh, c);
+        let chi2 = self.chi2_kernel(e, r);
+        let dh_dy = self.dh_kernel(w, hh, c, chi2);
+        all_finite([dnu_dy, dh_dy, chi2])?;
+        Ok(CoreSlopes { dnu_dy, dh_dy })
+    }
+
+    /// ν', H', u', Γ and P of the incline column at once: [`Self::core_slopes`] and the same
+    /// kernels as [`Self::du_dy`], [`Self::dissipation`] and [`Self::pressure`] (the results are
+    /// identical), with the inputs validated once, for the right-hand side of the column ODE.
+    ///
+    /// # Domain
+    /// As [`Self::core_slopes`].
+    ///
+    /// # Errors
+    /// As [`Self::core_slopes`]; [`KineticError::Overflow`] (`column slopes`) also if u', Γ or P
+    /// is not finite.
     #[inline]
     pub fn column_slopes(
         &self,
@@ -270,32 +308,29 @@ impl Coefficients {
         e: Restitution,
         stress_ratio: f64,
     ) -> Result<ColumnSlopes, KineticError> {
-        let w = check_positive("w", w, "(0, inf), finite")?;
-        let hh = check_finite("H", big_h)?;
-        let c = check_cos_phi(cos_phi)?;
-        let r = check_finite("stress_ratio", stress_ratio)?;
-        let dnu_dy = self.dnu_kernel(w, hh, c);
-        let chi2 = self.chi2_kernel(e, r);
-        let dh_dy = self.dh_kernel(w, hh, c, chi2);
-        let du_dy = self.du_kernel(w, r);
+        let CoreSlopes { dnu_dy, dh_dy } = self.core_slopes(w, big_h, cos_phi, e, stress_ratio)?;
+        let du_dy = self.du_kernel(w, stress_ratio);
         let dissipation = self.gamma_kernel(w, e);
         let pressure = self.p_kernel(w);
-        let s = ColumnSlopes {
+        all_finite([du_dy, dissipation, pressure])?;
+        Ok(ColumnSlopes {
             dnu_dy,
             dh_dy,
             du_dy,
             dissipation,
             pressure,
-        };
-        if [dnu_dy, dh_dy, du_dy, dissipation, pressure, chi2]
-            .iter()
-            .all(|v| v.is_finite())
-        {
-            Ok(s)
-        } else {
-            Err(KineticError::Overflow {
-                quantity: "column slopes",
-            })
-        }
+        })
+    }
+}
+
+/// `Ok` if every value is finite, else [`KineticError::Overflow`] (`column slopes`).
+#[inline]
+fn all_finite<const N: usize>(values: [f64; N]) -> Result<(), KineticError> {
+    if values.iter().all(|v| v.is_finite()) {
+        Ok(())
+    } else {
+        Err(KineticError::Overflow {
+            quantity: "column slopes",
+        })
     }
 }

@@ -164,8 +164,9 @@ fn eq_6_29_rederived_dissipation_enters_with_plus() {
     );
 }
 
-/// `column_slopes` is the separate relations fused: identical results on a grid from the
-/// dilute limit to next to packing, both stress ratios, and the same typed errors.
+/// `column_slopes` and `core_slopes` are the separate relations fused: identical results on a
+/// grid from the dilute limit to next to packing, both stress ratios, and the same typed
+/// errors.
 #[test]
 fn column_slopes_equal_the_separate_relations() {
     use kinetic::{JenkinsRichman, KineticError, Restitution};
@@ -184,6 +185,8 @@ fn column_slopes_equal_the_separate_relations() {
             assert_eq!(s.du_dy, co.du_dy(w, r).unwrap());
             assert_eq!(s.dissipation, co.dissipation(w, e).unwrap());
             assert_eq!(s.pressure, co.pressure(w).unwrap());
+            let core = co.core_slopes(w, h, c, e, r).unwrap();
+            assert_eq!((core.dnu_dy, core.dh_dy), (s.dnu_dy, s.dh_dy));
         }
     }
     let co = jr.eval(0.3).unwrap();
@@ -197,9 +200,17 @@ fn column_slopes_equal_the_separate_relations() {
             Err(KineticError::OutOfRange { name: n, .. }) => assert_eq!(n, name),
             other => panic!("{other:?}"),
         }
+        match co.core_slopes(w, h, c, e, r) {
+            Err(KineticError::OutOfRange { name: n, .. }) => assert_eq!(n, name),
+            other => panic!("{other:?}"),
+        }
     }
     assert!(matches!(
         co.column_slopes(1e-200, 1e200, 1.0, e, 0.0),
+        Err(KineticError::Overflow { .. })
+    ));
+    assert!(matches!(
+        co.core_slopes(1e-200, 1e200, 1.0, e, 0.0),
         Err(KineticError::Overflow { .. })
     ));
 }
