@@ -142,10 +142,21 @@ impl JenkinsRichman {
     #[must_use]
     #[inline]
     pub fn from_logit(&self, x: f64) -> (f64, f64) {
+        let (nu, gap, _) = self.logit_parts(x);
+        (nu, gap)
+    }
+
+    /// ν, ν_m − ν and e^{−|x|} at the logit x ([`Self::from_logit`] keeps the first two).
+    #[inline(always)]
+    fn logit_parts(&self, x: f64) -> (f64, f64, f64) {
         let e = (-x.abs()).exp();
         let big = self.nu_m / (1.0 + e);
         let small = big * e;
-        if x >= 0.0 { (big, small) } else { (small, big) }
+        if x >= 0.0 {
+            (big, small, e)
+        } else {
+            (small, big, e)
+        }
     }
 
     /// [`Self::eval`] at the logit x = ln(ν/(ν_m − ν)) ([`Self::from_logit`]), with t = 1 − ν/ν_m
@@ -160,12 +171,9 @@ impl JenkinsRichman {
     /// (above about 36.7).
     #[inline(always)]
     pub fn eval_logit(&self, x: f64) -> Result<Coefficients, KineticError> {
-        // As `from_logit`, with e kept for ln t (`exp` is not a pure function to the
-        // compiler, so a second call would not be merged).
-        let e = (-x.abs()).exp();
-        let big = self.nu_m / (1.0 + e);
-        let small = big * e;
-        let (nu, gap) = if x >= 0.0 { (big, small) } else { (small, big) };
+        // e is kept for ln t (`exp` is not a pure function to the compiler, so a second call
+        // would not be merged).
+        let (nu, gap, e) = self.logit_parts(x);
         if !(x.is_finite() && gap > 0.0 && nu < self.nu_m) {
             return Err(KineticError::OutOfRange {
                 name: "x",
