@@ -29,6 +29,18 @@ fn anisotropic() -> StatisticalVibration {
     }
 }
 
+/// α = 2, V_t² = V_n² = 1.5, V_τ² = 0, ζ = 180° (b₁₂ = −1.5): the vibration of Figs 4.16–4.17.
+fn fig_4_16() -> StatisticalVibration {
+    StatisticalVibration {
+        alpha: 2.0,
+        vt2: 1.5,
+        vn2: 1.5,
+        vtau2: 0.0,
+        zeta_deg: Some(180.0),
+        ..Default::default()
+    }
+}
+
 fn solve(scene: &Scene) -> (Model, Result<SteadyFlows, InclineError>) {
     let m = Model::new(scene).unwrap();
     let r = m.solve();
@@ -54,21 +66,7 @@ fn energy_balance_and_holdup_on_a_grid() {
         Scene::simple(0.8, 0.95, 1.0, normal(1.0, 2.0), 0.0, 10.0),
         Scene::simple(0.9, 0.9, FRAC_PI_6, StatisticalVibration::default(), 13.5, 6.6),
         Scene::simple(0.9, 0.9, FRAC_PI_6, normal(1.0, 3.0), 13.5, 6.6),
-        Scene::simple(
-            0.9,
-            0.9,
-            std::f64::consts::FRAC_PI_3,
-            StatisticalVibration {
-                alpha: 2.0,
-                vt2: 1.5,
-                vn2: 1.5,
-                vtau2: 0.0,
-                zeta_deg: Some(180.0),
-                ..Default::default()
-            },
-            5.0,
-            6.77,
-        ),
+        Scene::simple(0.9, 0.9, std::f64::consts::FRAC_PI_3, fig_4_16(), 5.0, 6.77),
     ];
     let mut count = 0;
     for scene in &scenes {
@@ -412,21 +410,7 @@ fn core_residual_equals_the_full_shot() {
     let scenes = [
         Scene::simple(0.9, 0.9, FRAC_PI_6, normal(2.0, 3.0), 0.0, 5.0),
         Scene::simple(0.9, 0.9, FRAC_PI_6, StatisticalVibration::default(), 13.5, 6.6),
-        Scene::simple(
-            0.9,
-            0.9,
-            std::f64::consts::FRAC_PI_3,
-            StatisticalVibration {
-                alpha: 2.0,
-                vt2: 1.5,
-                vn2: 1.5,
-                vtau2: 0.0,
-                zeta_deg: Some(180.0),
-                ..Default::default()
-            },
-            7.73,
-            6.77,
-        ),
+        Scene::simple(0.9, 0.9, std::f64::consts::FRAC_PI_3, fig_4_16(), 7.73, 6.77),
     ];
     for s in &scenes {
         let m = Model::new(s).unwrap();
