@@ -238,7 +238,7 @@ pub fn report(scene: &Scene, flows: &SteadyFlows) -> Result<RunReport, CliError>
             .iter()
             .map(|((a, b), r)| Rejected {
                 bracket: [*a, *b],
-                reason: r.clone(),
+                reason: r.to_string(),
             })
             .collect(),
     })

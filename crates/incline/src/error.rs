@@ -4,6 +4,7 @@ use boundary::BoundaryError;
 use geometry::GeometryError;
 use kinetic::KineticError;
 use solve::SolveError;
+use solve::shooting::Rejection;
 use std::convert::Infallible;
 
 /// Why a scene is invalid or a steady flow could not be computed.
@@ -125,8 +126,25 @@ pub enum InclineError {
         /// The guess.
         w_top: f64,
         /// Why.
-        reason: String,
+        reason: Box<Rejection<InclineError>>,
     },
+    /// A root of the shooting residual that fails the global energy balance (the relative
+    /// residual of `crate::checks::energy_residual` exceeds `solver.energy_tolerance`): an
+    /// artefact of the integration, not a steady flow.
+    #[error(
+        "fails the global energy balance: relative residual {residual:e} > solver.energy_tolerance = {tolerance:e} at w_top = {w_top} (an integration artefact, not a steady flow)"
+    )]
+    EnergyBalance {
+        /// The relative residual.
+        residual: f64,
+        /// `solver.energy_tolerance`.
+        tolerance: f64,
+        /// The free-surface temperature of the root.
+        w_top: f64,
+    },
+    /// The global energy balance of a root could not be evaluated.
+    #[error("energy balance not evaluable: {0}")]
+    EnergyNotEvaluable(Box<InclineError>),
     /// An integration or root-finding failure; the inner error carries the system's error.
     #[error("solver: {0}")]
     Solver(#[source] Box<SolveError<InclineError>>),

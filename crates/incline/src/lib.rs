@@ -37,7 +37,7 @@ pub mod solution;
 pub use error::InclineError;
 pub use model::{BaseState, Model, Shot, SolverRecord, StopReason};
 pub use scene::Scene;
-pub use solution::{Profiles, RootRecord, Scalars, Solution, SteadyFlows};
+pub use solution::{Profiles, RootMethod, RootRecord, Scalars, Solution, SteadyFlows};
 
 use boundary::FlowState;
 use solve::ode::Method;

@@ -39,7 +39,8 @@ use boundary::FlowState;
 use boundary::bumpy::BumpyBoundary;
 use kinetic::{Coefficients, JenkinsRichman, Restitution};
 use solve::ode::{Method, OdeConfig, OdeSystem, Trajectory, integrate, integrate_to_end};
-use solve::root::RootConfig;
+use solve::root::{RootConfig, ScanConfig};
+use solve::shooting::{Ladder, ShootingConfig};
 
 use crate::InclineError;
 use crate::scene::{MethodName, PresetName, Scene, Target};
@@ -100,6 +101,8 @@ pub struct Model {
     pub(crate) tan_phi: f64,
     pub(crate) target: Target,
     pub(crate) record: SolverRecord,
+    /// The settings of `solve::shooting` for the w_top search (from `record`).
+    pub(crate) shooting: ShootingConfig,
 }
 
 /// The state at the base of one shot and the base conditions evaluated there.
@@ -243,6 +246,26 @@ impl Model {
         }
         root.validate()?;
         let phi = parts.phi;
+        // The refinement ladder where the scan's tolerances differ from the preset's.
+        let ladder = match (scan_ode.method, ode.method) {
+            (Method::DormandPrince { rtol: scan_rtol, .. }, Method::DormandPrince { rtol, .. })
+                if scan_ode != ode =>
+            {
+                Some(Ladder { scan_rtol, rtol })
+            }
+            _ => None,
+        };
+        let shooting = ShootingConfig::new(
+            (s.w_top_min, s.w_top_max),
+            ScanConfig {
+                points: s.scan_points,
+                stride: s.scan_stride,
+                log: s.scan_log,
+                bend: crate::solution::SCAN_BEND,
+            },
+            root,
+            ladder,
+        );
         Ok(Model {
             scene: scene.clone(),
             closure: parts.closure,
@@ -270,6 +293,7 @@ impl Model {
                 nu_top: scene.flow.nu_top,
                 mass_fraction: scene.flow.mass_fraction,
             },
+            shooting,
         })
     }
 

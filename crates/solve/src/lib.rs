@@ -9,6 +9,9 @@
 //!   of the state crosses zero, located on the continuous solution (not the nearest step).
 //! - [`root`]: Brent's bracketed root finder with bounded iterations, and a bracket scan that
 //!   finds every sign change in a range.
+//! - [`shooting`]: every root of a scalar shooting residual in a range, or the one nearest a
+//!   guess: the scan, the ladder of refinement from scan to full fidelity (paired secant
+//!   rounds, Brent fall-back) with the reported error, and typed rejections.
 //! - [`continuation`]: follows r(x, p) = 0 through folds and locates the folds.
 //!
 //! Every function takes a plain settings struct ([`ode::OdeConfig`], [`root::RootConfig`],
@@ -49,6 +52,7 @@ pub mod continuation;
 pub mod error;
 pub mod ode;
 pub mod root;
+pub mod shooting;
 
 pub use error::SolveError;
 

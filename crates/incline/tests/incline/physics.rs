@@ -584,7 +584,7 @@ fn the_accepted_root_is_within_its_reported_error() {
         let r = rtol(&m);
         let x_tol = m.solver_record().root.x_tol;
         for sol in &flows.unwrap().solutions {
-            assert_eq!(sol.root.method, "secant");
+            assert_eq!(sol.root.method, incline::RootMethod::Secant);
             let (w, err) = (sol.scalars.w_top, sol.root.w_top_error);
             assert!(err <= x_tol + 10.0 * r * w, "w_top {w}: error {err:e}");
             let brent = solve::root::find_root(

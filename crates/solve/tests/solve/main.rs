@@ -5,3 +5,4 @@ mod continuation;
 mod ode;
 mod props;
 mod root;
+mod shooting;
