@@ -297,6 +297,38 @@ impl Model {
         })
     }
 
+    /// The same model at inclination `phi_deg` (degrees): only φ and its sines change; the
+    /// closure, the boundary (which does not depend on φ) and the solver settings are kept,
+    /// so a sweep or continuation in φ does not rebuild them at every residual evaluation.
+    ///
+    /// # Errors
+    /// [`InclineError::OutOfRange`] (`flow.phi_deg`) outside [0, 45].
+    pub fn with_phi(&self, phi_deg: f64) -> Result<Model, InclineError> {
+        crate::scene::check_phi_deg(phi_deg)?;
+        let mut m = self.clone();
+        m.scene.flow.phi_deg = phi_deg;
+        let phi = phi_deg.to_radians();
+        m.phi = phi;
+        m.sin_phi = phi.sin();
+        m.cos_phi = phi.cos();
+        m.tan_phi = phi.tan();
+        Ok(m)
+    }
+
+    /// The same model with the prescribed hold-up `m_t` (replacing a prescribed hold-up or
+    /// free-surface temperature); everything else is kept.
+    ///
+    /// # Errors
+    /// [`InclineError::OutOfRange`] (`flow.m_t`) outside (0, 1000].
+    pub fn with_holdup(&self, m_t: f64) -> Result<Model, InclineError> {
+        let m_t = crate::scene::check_holdup(m_t)?;
+        let mut m = self.clone();
+        m.scene.flow.m_t = Some(m_t);
+        m.scene.flow.w_top = None;
+        m.target = Target::Holdup(m_t);
+        Ok(m)
+    }
+
     /// The scene this model was built from.
     pub fn scene(&self) -> &Scene {
         &self.scene

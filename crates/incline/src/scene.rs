@@ -403,6 +403,21 @@ fn check(key: &'static str, value: f64, ok: bool, range: &'static str) -> Result
     }
 }
 
+/// `flow.phi_deg` in [0, 45].
+pub(crate) fn check_phi_deg(phi_deg: f64) -> Result<f64, InclineError> {
+    check(
+        "flow.phi_deg",
+        phi_deg,
+        (0.0..=MAX_PHI_DEG).contains(&phi_deg),
+        "[0, 45]",
+    )
+}
+
+/// `flow.m_t` in (0, 1000].
+pub(crate) fn check_holdup(m_t: f64) -> Result<f64, InclineError> {
+    check("flow.m_t", m_t, m_t > 0.0 && m_t <= 1e3, "(0, 1000]")
+}
+
 impl Scene {
     /// A scene with a θ-base, statistical vibration and the hold-up m_t, every other setting
     /// default.
@@ -464,12 +479,7 @@ impl Scene {
             return Err(InclineError::B23NonZero { b23 });
         }
         let f = &self.flow;
-        check(
-            "flow.phi_deg",
-            f.phi_deg,
-            (0.0..=MAX_PHI_DEG).contains(&f.phi_deg),
-            "[0, 45]",
-        )?;
+        check_phi_deg(f.phi_deg)?;
         check(
             "flow.nu_top",
             f.nu_top,
@@ -490,7 +500,7 @@ impl Scene {
             "[0.5, 1)",
         )?;
         let target = match (f.m_t, f.w_top) {
-            (Some(mt), None) => Target::Holdup(check("flow.m_t", mt, mt > 0.0 && mt <= 1e3, "(0, 1000]")?),
+            (Some(mt), None) => Target::Holdup(check_holdup(mt)?),
             (None, Some(w)) => {
                 let w_top = check("flow.w_top", w, w > 0.0 && w <= 1e3, "(0, 1000]")?;
                 let m_max = check(

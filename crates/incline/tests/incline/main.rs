@@ -4,3 +4,4 @@
 mod explore;
 mod physics;
 mod scene;
+mod updates;
