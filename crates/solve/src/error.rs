@@ -72,6 +72,25 @@ pub enum SolveError<E> {
         /// Where it appeared.
         x: f64,
     },
+    /// The evaluation budget (calls of the caller's system) ran out before the end.
+    #[error("evaluation limit {evaluations} reached at x = {x}")]
+    MaxEvaluations {
+        /// The evaluation budget.
+        evaluations: usize,
+        /// The last accepted point.
+        x: f64,
+    },
+    /// The caller's system stopped having a solution: it failed at every trial point down to
+    /// the minimum step beyond `x`, the last point where it was solved (a quasi-steady state
+    /// that ceased to exist, [`crate::march`]).
+    #[error("the solved state ceased to exist after x = {x}: {error}")]
+    Ceased {
+        /// The last point where the system was solved.
+        x: f64,
+        /// The caller's error at the first failing trial point beyond it.
+        #[source]
+        error: E,
+    },
 }
 
 impl SolveError<Infallible> {
@@ -91,6 +110,8 @@ impl SolveError<Infallible> {
             SolveError::StepSizeTooSmall { x, step } => SolveError::StepSizeTooSmall { x, step },
             SolveError::MaxSteps { steps, x } => SolveError::MaxSteps { steps, x },
             SolveError::NonFinite { x } => SolveError::NonFinite { x },
+            SolveError::MaxEvaluations { evaluations, x } => SolveError::MaxEvaluations { evaluations, x },
+            SolveError::Ceased { error: never, .. } => match never {},
         }
     }
 }

@@ -10,9 +10,12 @@
 //! - [`root`]: Brent's bracketed root finder with bounded iterations, and a bracket scan that
 //!   finds every sign change in a range.
 //! - [`continuation`]: follows r(x, p) = 0 through folds and locates the folds.
+//! - [`march`]: error-controlled time marching of a quasi-steady state dm/dt = −ṁ(m) whose
+//!   every rate is a steady solve (eq. (6.35)), warm-started, with events (the time to reach
+//!   a hold-up) and a typed stop where the steady state ceases to exist.
 //!
 //! Every function takes a plain settings struct ([`ode::OdeConfig`], [`root::RootConfig`],
-//! [`continuation::ContinuationConfig`]) with `preset(`[`Preset`]`)` and `Default`, and returns
+//! [`continuation::ContinuationConfig`], [`march::MarchConfig`]) with `preset(`[`Preset`]`)` and `Default`, and returns
 //! a result that records the settings used and its cost, or a typed [`SolveError`].
 //!
 //! ```
@@ -44,9 +47,12 @@
 //! 2. R. P. Brent, *Algorithms for Minimization without Derivatives*, Prentice-Hall 1973, ch. 4.
 //! 3. H. B. Keller, *Lectures on Numerical Methods in Bifurcation Problems*, Tata Institute 1987
 //!    (pseudo-arclength continuation).
+//! 4. P. Bogacki, L. F. Shampine, "A 3(2) pair of Runge–Kutta formulas", *Appl. Math. Lett.*
+//!    2 (1989) 321–325.
 
 pub mod continuation;
 pub mod error;
+pub mod march;
 pub mod ode;
 pub mod root;
 

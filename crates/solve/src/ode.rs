@@ -205,7 +205,7 @@ impl<const N: usize> Trajectory<N> {
     }
 }
 
-fn hermite<const N: usize>(
+pub(crate) fn hermite<const N: usize>(
     y0: &[f64; N],
     y1: &[f64; N],
     f0: &[f64; N],
@@ -220,53 +220,64 @@ fn hermite<const N: usize>(
     std::array::from_fn(|j| h00 * y0[j] + h10 * h * f0[j] + h01 * y1[j] + h11 * h * f1[j])
 }
 
-fn dopri_dense<const N: usize>(r: &[[f64; N]; 5], t: f64) -> [f64; N] {
+pub(crate) fn dopri_dense<const N: usize>(r: &[[f64; N]; 5], t: f64) -> [f64; N] {
     let s = 1.0 - t;
     std::array::from_fn(|j| r[0][j] + t * (r[1][j] + s * (r[2][j] + t * (r[3][j] + s * r[4][j]))))
 }
 
 // Dormand–Prince 5(4) tableau [1, Table II.5.2], dense output [1, §II.6].
-const C2: f64 = 1.0 / 5.0;
-const C3: f64 = 3.0 / 10.0;
-const C4: f64 = 4.0 / 5.0;
-const C5: f64 = 8.0 / 9.0;
-const A21: f64 = 1.0 / 5.0;
-const A31: f64 = 3.0 / 40.0;
-const A32: f64 = 9.0 / 40.0;
-const A41: f64 = 44.0 / 45.0;
-const A42: f64 = -56.0 / 15.0;
-const A43: f64 = 32.0 / 9.0;
-const A51: f64 = 19372.0 / 6561.0;
-const A52: f64 = -25360.0 / 2187.0;
-const A53: f64 = 64448.0 / 6561.0;
-const A54: f64 = -212.0 / 729.0;
-const A61: f64 = 9017.0 / 3168.0;
-const A62: f64 = -355.0 / 33.0;
-const A63: f64 = 46732.0 / 5247.0;
-const A64: f64 = 49.0 / 176.0;
-const A65: f64 = -5103.0 / 18656.0;
-const A71: f64 = 35.0 / 384.0;
-const A73: f64 = 500.0 / 1113.0;
-const A74: f64 = 125.0 / 192.0;
-const A75: f64 = -2187.0 / 6784.0;
-const A76: f64 = 11.0 / 84.0;
-const E1: f64 = 71.0 / 57600.0;
-const E3: f64 = -71.0 / 16695.0;
-const E4: f64 = 71.0 / 1920.0;
-const E5: f64 = -17253.0 / 339200.0;
-const E6: f64 = 22.0 / 525.0;
-const E7: f64 = -1.0 / 40.0;
-const D1: f64 = -12715105075.0 / 11282082432.0;
-const D3: f64 = 87487479700.0 / 32700410799.0;
-const D4: f64 = -10690763975.0 / 1880347072.0;
-const D5: f64 = 701980252875.0 / 199316789632.0;
-const D6: f64 = -1453857185.0 / 822651844.0;
-const D7: f64 = 69997945.0 / 29380423.0;
+pub(crate) const C2: f64 = 1.0 / 5.0;
+pub(crate) const C3: f64 = 3.0 / 10.0;
+pub(crate) const C4: f64 = 4.0 / 5.0;
+pub(crate) const C5: f64 = 8.0 / 9.0;
+pub(crate) const A21: f64 = 1.0 / 5.0;
+pub(crate) const A31: f64 = 3.0 / 40.0;
+pub(crate) const A32: f64 = 9.0 / 40.0;
+pub(crate) const A41: f64 = 44.0 / 45.0;
+pub(crate) const A42: f64 = -56.0 / 15.0;
+pub(crate) const A43: f64 = 32.0 / 9.0;
+pub(crate) const A51: f64 = 19372.0 / 6561.0;
+pub(crate) const A52: f64 = -25360.0 / 2187.0;
+pub(crate) const A53: f64 = 64448.0 / 6561.0;
+pub(crate) const A54: f64 = -212.0 / 729.0;
+pub(crate) const A61: f64 = 9017.0 / 3168.0;
+pub(crate) const A62: f64 = -355.0 / 33.0;
+pub(crate) const A63: f64 = 46732.0 / 5247.0;
+pub(crate) const A64: f64 = 49.0 / 176.0;
+pub(crate) const A65: f64 = -5103.0 / 18656.0;
+pub(crate) const A71: f64 = 35.0 / 384.0;
+pub(crate) const A73: f64 = 500.0 / 1113.0;
+pub(crate) const A74: f64 = 125.0 / 192.0;
+pub(crate) const A75: f64 = -2187.0 / 6784.0;
+pub(crate) const A76: f64 = 11.0 / 84.0;
+pub(crate) const E1: f64 = 71.0 / 57600.0;
+pub(crate) const E3: f64 = -71.0 / 16695.0;
+pub(crate) const E4: f64 = 71.0 / 1920.0;
+pub(crate) const E5: f64 = -17253.0 / 339200.0;
+pub(crate) const E6: f64 = 22.0 / 525.0;
+pub(crate) const E7: f64 = -1.0 / 40.0;
+pub(crate) const D1: f64 = -12715105075.0 / 11282082432.0;
+pub(crate) const D3: f64 = 87487479700.0 / 32700410799.0;
+pub(crate) const D4: f64 = -10690763975.0 / 1880347072.0;
+pub(crate) const D5: f64 = 701980252875.0 / 199316789632.0;
+pub(crate) const D6: f64 = -1453857185.0 / 822651844.0;
+pub(crate) const D7: f64 = 69997945.0 / 29380423.0;
 
 /// Step-size controller: safety factor and bounds on the change per step \[1, §II.4\].
-const SAFETY: f64 = 0.9;
-const FAC_MIN: f64 = 0.2;
-const FAC_MAX: f64 = 5.0;
+pub(crate) const SAFETY: f64 = 0.9;
+pub(crate) const FAC_MIN: f64 = 0.2;
+pub(crate) const FAC_MAX: f64 = 5.0;
+
+/// The step-size factor after a step with scaled error `err` (≥ 0, finite):
+/// `SAFETY·err^exponent` clamped to [`FAC_MIN`, `fac_max`], `fac_max` for a zero error
+/// \[1, §II.4\]. `exponent` is −1/(q + 1) for an embedded estimate of order q.
+pub(crate) fn step_factor(err: f64, exponent: f64, fac_max: f64) -> f64 {
+    if err == 0.0 {
+        fac_max
+    } else {
+        (SAFETY * err.powf(exponent)).clamp(FAC_MIN, fac_max)
+    }
+}
 
 /// The error weights of `system` and their sum; all 1 (sum N) if they are invalid.
 fn weights<const N: usize, S: OdeSystem<N>>(system: &S) -> ([f64; N], f64) {
@@ -400,7 +411,7 @@ struct Ctx<'a, const N: usize, S: OdeSystem<N>> {
 }
 
 /// Precision of event refinement, as a fraction of the step.
-const EVENT_TOL: RootConfig = RootConfig {
+pub(crate) const EVENT_TOL: RootConfig = RootConfig {
     x_tol: 1e-14,
     f_tol: 0.0,
     max_iterations: 100,
@@ -561,11 +572,7 @@ impl<const N: usize, S: OdeSystem<N>> Ctx<'_, N, S> {
                 fac_max = 1.0;
                 continue;
             }
-            let fac = if err == 0.0 {
-                fac_max
-            } else {
-                (SAFETY * err.powf(-0.2)).clamp(FAC_MIN, fac_max)
-            };
+            let fac = step_factor(err, -0.2, fac_max);
             if err > 1.0 {
                 rejected += 1;
                 h *= fac;

@@ -2,6 +2,7 @@
 //! location, root finding, continuation through folds, and seeded robustness properties.
 
 mod continuation;
+mod march;
 mod ode;
 mod props;
 mod root;
