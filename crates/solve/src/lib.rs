@@ -15,8 +15,9 @@
 //!   a hold-up) and a typed stop where the steady state ceases to exist.
 //!
 //! Every function takes a plain settings struct ([`ode::OdeConfig`], [`root::RootConfig`],
-//! [`continuation::ContinuationConfig`], [`march::MarchConfig`]) with `preset(`[`Preset`]`)` and `Default`, and returns
-//! a result that records the settings used and its cost, or a typed [`SolveError`].
+//! [`continuation::ContinuationConfig`], [`march::MarchConfig`]) with `preset(`[`Preset`]`)`
+//! and `Default`, and returns a result that records the settings used and its cost, or a
+//! typed [`SolveError`].
 //!
 //! ```
 //! use solve::{Preset, ode::{integrate, OdeConfig, OdeSystem}, root::{find_root, RootConfig}};

@@ -16,6 +16,31 @@
 //! ([`History::stop`] says why it stopped; [`History::completed`] turns the abnormal stops
 //! into a [`SolveError`]). `Err` is kept for what leaves nothing to return: invalid settings or
 //! inputs, a rate that fails at the initial point, a non-finite event value.
+//!
+//! ```
+//! use solve::march::{march, MarchConfig, MarchEvent, QuasiSteady, Stop};
+//! use std::convert::Infallible;
+//!
+//! // dm/dt = −m: a "steady solve" that returns the rate and a payload (here just m).
+//! struct Drain;
+//! impl QuasiSteady<1> for Drain {
+//!     type State = f64;
+//!     type Error = Infallible;
+//!     fn rate(&mut self, _t: f64, m: &[f64; 1], _warm: Option<&f64>)
+//!         -> Result<([f64; 1], f64), Infallible> {
+//!         Ok(([-m[0]], m[0]))
+//!     }
+//! }
+//! // The time t* to drain from m = 20 to m* = 2 (exactly ln 10).
+//! let g = |_t: f64, m: &[f64; 1]| m[0] - 2.0;
+//! let events = [MarchEvent { g: &g, terminal: true }];
+//! let cfg = MarchConfig::default();
+//! let h = march(&mut Drain, 0.0, [20.0], f64::INFINITY, &cfg, &events, &[]).unwrap();
+//! assert_eq!(h.stop, Stop::Event { index: 0 });
+//! // Within the tests' rule 50·rtol·m0 / |dm/dt at m*| = 5e-4.
+//! assert!((h.events[0].t - 10f64.ln()).abs() < 5e-4);
+//! assert!(h.info.evaluations < 100);
+//! ```
 
 use crate::Preset;
 use crate::error::{SolveError, check};

@@ -221,18 +221,19 @@ fn euler_error(p: f64, n: usize) -> f64 {
 fn far_fewer_solves_than_forward_euler_of_the_same_accuracy() {
     for (p, method) in POWERS.iter().flat_map(|&p| METHODS.map(|m| (p, m))) {
         let (err, evals) = run_power(p, method, 1e-6);
-        // Smallest power-of-two Euler step count whose error is at most the march's.
-        let mut n = 1usize;
-        while euler_error(p, n) > err && n < 1 << 26 {
-            n *= 2;
-        }
+        // "Far fewer": forward Euler with 100 times the march's solves is still less
+        // accurate. Its first-order error C/n then gives the count it would need.
+        let n = 100 * evals;
+        let e_euler = euler_error(p, n);
         assert!(
-            euler_error(p, n) <= err,
-            "p = {p}: Euler did not reach {err:.1e} in 2^26 steps"
+            e_euler > err,
+            "{method:?} p = {p}: Euler {n} steps {e_euler:.1e} <= {err:.1e}"
         );
-        println!("{method:?} p = {p}: march {evals} solves (error {err:.1e}), forward Euler {n} solves");
-        // "Far fewer": at least a factor 100.
-        assert!(evals * 100 < n, "p = {p}: march {evals}, Euler {n}");
+        let needed = (e_euler * n as f64 / err).ceil();
+        println!(
+            "{method:?} p = {p}: march {evals} solves (error {err:.1e}); forward Euler {n} \
+             steps: {e_euler:.1e}, ~{needed:.0} for the march's error"
+        );
     }
 }
 
@@ -291,6 +292,8 @@ fn drain_to_zero_stops_with_ceased_near_the_exact_time() {
             m[0], h.info.evaluations, h.info.failed
         );
         assert!((t_c - t).abs() <= bound, "{method:?}: t = {t}, t_c = {t_c}");
+        let late = sys.calls.iter().filter(|c| c.m[0] < 1e-4).count();
+        println!("{method:?}: {late} of {} solves at m < 1e-4", sys.calls.len());
         assert!(m[0] > 0.0 && error.0 <= 0.0);
         // The history is kept, up to the last accepted point.
         let last = h.points.last().unwrap();
