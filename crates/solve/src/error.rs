@@ -72,6 +72,59 @@ pub enum SolveError<E> {
         /// Where it appeared.
         x: f64,
     },
+    /// Newton's method ([`crate::newton`]) used up its iterations or residual evaluations
+    /// before meeting its tolerance.
+    #[error(
+        "Newton not converged after {iterations} iterations ({evaluations} residual evaluations) \
+         at x = {x:?}; residual {residual:?}"
+    )]
+    NewtonNotConverged {
+        /// Iterations done.
+        iterations: usize,
+        /// Residual evaluations done.
+        evaluations: usize,
+        /// The last accepted iterate.
+        x: Vec<f64>,
+        /// The residual vector F(x) there.
+        residual: Vec<f64>,
+    },
+    /// The Jacobian at `x` is singular or too ill-conditioned for a Newton step: its
+    /// reciprocal 1-norm condition number (of the scaled Jacobian) is `rcond`, below the
+    /// setting `min_rcond` (0: exactly singular or a non-finite step; NaN: a non-finite entry).
+    #[error("singular Jacobian at x = {x:?}: reciprocal condition number {rcond:e} (minimum {min_rcond:e})")]
+    SingularJacobian {
+        /// Where the Jacobian was formed.
+        x: Vec<f64>,
+        /// Its reciprocal condition number.
+        rcond: f64,
+        /// The threshold it fell below.
+        min_rcond: f64,
+    },
+    /// The backtracking line search found no step along the Newton direction from `x` with
+    /// sufficient decrease of ½‖F‖² (Armijo) within its halvings, even with a fresh Jacobian.
+    #[error(
+        "line search failed at x = {x:?} (iteration {iterations}): no sufficient decrease down \
+         to step fraction {step:e}; residual {residual:?}"
+    )]
+    LineSearchFailed {
+        /// Iterations done before this one.
+        iterations: usize,
+        /// The iterate the search started from.
+        x: Vec<f64>,
+        /// The residual vector F(x) there.
+        residual: Vec<f64>,
+        /// The last (smallest) step fraction tried.
+        step: f64,
+    },
+    /// A residual vector with a NaN or infinite component, where no backtracking can
+    /// avoid it (at the start, in a finite-difference Jacobian, or in an undamped step).
+    #[error("non-finite residual {residual:?} at x = {x:?}")]
+    NonFiniteResidual {
+        /// Where it was evaluated.
+        x: Vec<f64>,
+        /// The residual vector.
+        residual: Vec<f64>,
+    },
 }
 
 impl SolveError<Infallible> {
@@ -91,6 +144,32 @@ impl SolveError<Infallible> {
             SolveError::StepSizeTooSmall { x, step } => SolveError::StepSizeTooSmall { x, step },
             SolveError::MaxSteps { steps, x } => SolveError::MaxSteps { steps, x },
             SolveError::NonFinite { x } => SolveError::NonFinite { x },
+            SolveError::NewtonNotConverged {
+                iterations,
+                evaluations,
+                x,
+                residual,
+            } => SolveError::NewtonNotConverged {
+                iterations,
+                evaluations,
+                x,
+                residual,
+            },
+            SolveError::SingularJacobian { x, rcond, min_rcond } => {
+                SolveError::SingularJacobian { x, rcond, min_rcond }
+            }
+            SolveError::LineSearchFailed {
+                iterations,
+                x,
+                residual,
+                step,
+            } => SolveError::LineSearchFailed {
+                iterations,
+                x,
+                residual,
+                step,
+            },
+            SolveError::NonFiniteResidual { x, residual } => SolveError::NonFiniteResidual { x, residual },
         }
     }
 }

@@ -1,5 +1,5 @@
 //! Numerical solvers for granbc: ODE integration with event location, bracketed root finding,
-//! and pseudo-arclength continuation of a scalar residual.
+//! damped Newton for small systems, and pseudo-arclength continuation of a scalar residual.
 //!
 //! This crate knows ODEs, residuals and tolerances, never the physics: the applications
 //! (e.g. the shooting method of §4.3) build their right-hand sides and residuals on top.
@@ -9,11 +9,15 @@
 //!   of the state crosses zero, located on the continuous solution (not the nearest step).
 //! - [`root`]: Brent's bracketed root finder with bounded iterations, and a bracket scan that
 //!   finds every sign change in a range.
+//! - [`newton`]: damped Newton's method for N equations in N unknowns (the two-unknown
+//!   shooting of chapter 7): finite-difference or analytic Jacobians, LU with a condition
+//!   check, Armijo backtracking, box bounds, scaled convergence test.
 //! - [`continuation`]: follows r(x, p) = 0 through folds and locates the folds.
 //!
 //! Every function takes a plain settings struct ([`ode::OdeConfig`], [`root::RootConfig`],
-//! [`continuation::ContinuationConfig`]) with `preset(`[`Preset`]`)` and `Default`, and returns
-//! a result that records the settings used and its cost, or a typed [`SolveError`].
+//! [`newton::NewtonConfig`], [`continuation::ContinuationConfig`]) with `preset(`[`Preset`]`)`
+//! and `Default`, and returns a result that records the settings used and its cost, or a typed
+//! [`SolveError`].
 //!
 //! ```
 //! use solve::{Preset, ode::{integrate, OdeConfig, OdeSystem}, root::{find_root, RootConfig}};
@@ -44,9 +48,12 @@
 //! 2. R. P. Brent, *Algorithms for Minimization without Derivatives*, Prentice-Hall 1973, ch. 4.
 //! 3. H. B. Keller, *Lectures on Numerical Methods in Bifurcation Problems*, Tata Institute 1987
 //!    (pseudo-arclength continuation).
+//! 4. J. E. Dennis, R. B. Schnabel, *Numerical Methods for Unconstrained Optimization and
+//!    Nonlinear Equations*, SIAM 1996, ch. 6 and 8 (backtracking line search, Broyden's update).
 
 pub mod continuation;
 pub mod error;
+pub mod newton;
 pub mod ode;
 pub mod root;
 
