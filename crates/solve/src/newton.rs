@@ -25,6 +25,18 @@
 //!
 //! **Cost** is bounded by `max_iterations` and by `max_evaluations` residual evaluations
 //! (those of the finite differences and of the line search included).
+//!
+//! ```
+//! use solve::newton::{NewtonConfig, solve};
+//! use std::convert::Infallible;
+//!
+//! // x² + y² = 4, x·y = 1, with a positive box on both unknowns.
+//! let f = |x: &[f64; 2]| Ok::<_, Infallible>([x[0] * x[0] + x[1] * x[1] - 4.0, x[0] * x[1] - 1.0]);
+//! let cfg = NewtonConfig { lower: [0.0; 2], ..NewtonConfig::default() };
+//! let sol = solve(&f, [2.0, 0.3], &cfg).unwrap();
+//! let exact = [(6f64.sqrt() + 2f64.sqrt()) / 2.0, (6f64.sqrt() - 2f64.sqrt()) / 2.0];
+//! assert!((sol.x[0] - exact[0]).abs() < 1e-12 && (sol.x[1] - exact[1]).abs() < 1e-12);
+//! ```
 
 use crate::Preset;
 use crate::error::{SolveError, check};

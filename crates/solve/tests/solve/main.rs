@@ -1,5 +1,6 @@
 //! Integration tests of the solver layer: exact solutions, convergence order, event
-//! location, root finding, Newton for small systems, continuation through folds, and seeded robustness properties.
+//! location, root finding, Newton for small systems, continuation through folds, and seeded
+//! robustness properties.
 
 mod continuation;
 mod newton;
