@@ -1,5 +1,5 @@
 //! Numerical solvers for granbc: ODE integration with event location, bracketed root finding,
-//! and pseudo-arclength continuation of a scalar residual.
+//! damped Newton for small systems, and pseudo-arclength continuation of a scalar residual.
 //!
 //! This crate knows ODEs, residuals and tolerances, never the physics: the applications
 //! (e.g. the shooting method of §4.3) build their right-hand sides and residuals on top.
@@ -12,15 +12,18 @@
 //! - [`shooting`]: every root of a scalar shooting residual in a range, or the one nearest a
 //!   guess: the scan, the ladder of refinement from scan to full fidelity (paired secant
 //!   rounds, Brent fall-back) with the reported error, and typed rejections.
+//! - [`newton`]: damped Newton's method for N equations in N unknowns (the two-unknown
+//!   shooting of chapter 7): finite-difference or analytic Jacobians, LU with a condition
+//!   check, Armijo backtracking, box bounds, scaled convergence test.
 //! - [`continuation`]: follows r(x, p) = 0 through folds and locates the folds.
 //! - [`march`]: error-controlled time marching of a quasi-steady state dm/dt = −ṁ(m) whose
 //!   every rate is a steady solve (eq. (6.35)), warm-started, with events (the time to reach
 //!   a hold-up) and a typed stop where the steady state ceases to exist.
 //!
 //! Every function takes a plain settings struct ([`ode::OdeConfig`], [`root::RootConfig`],
-//! [`continuation::ContinuationConfig`], [`march::MarchConfig`]) with `preset(`[`Preset`]`)`
-//! and `Default`, and returns a result that records the settings used and its cost, or a
-//! typed [`SolveError`].
+//! [`newton::NewtonConfig`], [`continuation::ContinuationConfig`], [`march::MarchConfig`]) with
+//! `preset(`[`Preset`]`)` and `Default`, and returns a result that records the settings used
+//! and its cost, or a typed [`SolveError`].
 //!
 //! ```
 //! use solve::{Preset, ode::{integrate, OdeConfig, OdeSystem}, root::{find_root, RootConfig}};
@@ -53,10 +56,13 @@
 //!    (pseudo-arclength continuation).
 //! 4. P. Bogacki, L. F. Shampine, "A 3(2) pair of Runge–Kutta formulas", *Appl. Math. Lett.*
 //!    2 (1989) 321–325.
+//! 5. J. E. Dennis, R. B. Schnabel, *Numerical Methods for Unconstrained Optimization and
+//!    Nonlinear Equations*, SIAM 1996, ch. 6 and 8 (backtracking line search, Broyden's update).
 
 pub mod continuation;
 pub mod error;
 pub mod march;
+pub mod newton;
 pub mod ode;
 pub mod root;
 pub mod shooting;
