@@ -1,14 +1,16 @@
 //! The command-line interface: argument definitions and dispatch.
 
 use crate::CliError;
-use crate::report::{Format, run_scene};
-use crate::scene_io::load_scene;
+use crate::app::{AppVisitor, Application, Report, with_application};
+use crate::report::Format;
+use crate::scene_io::{parse_scene, read_scene};
 use crate::sweep::{Axis, SweepSpec, run_sweep};
 use clap::{Parser, Subcommand};
 use std::io::Write as _;
 use std::path::PathBuf;
 
-/// Steady granular flows on vibrating bumpy beds and inclines (Chapter 4), from TOML scenes.
+/// Granular flows at vibrating surfaces from TOML scenes; a scene names its application
+/// (`application = "incline"`: steady flows on vibrating bumpy beds and inclines, Chapter 4).
 #[derive(Debug, Parser)]
 #[command(name = "granbc", version, about)]
 pub struct Cli {
@@ -102,6 +104,74 @@ fn stdout(text: &str) -> Result<(), CliError> {
         })
 }
 
+/// `granbc run` for the application of the scene.
+struct RunVisit {
+    text: String,
+    out: Option<PathBuf>,
+    format: Format,
+    plot: bool,
+}
+
+impl AppVisitor for RunVisit {
+    type Output = Result<(), CliError>;
+    fn visit<A: Application>(self) -> Result<(), CliError> {
+        let doc = parse_scene::<A>(&self.text)?;
+        let report = A::run(&doc.scene)?;
+        match self.out {
+            Some(dir) => {
+                for f in report.write(&dir, self.format, self.plot)? {
+                    eprintln!("wrote {}", f.display());
+                }
+                Ok(())
+            }
+            None if self.plot => Err(CliError::Sweep("--plot needs --out DIR".into())),
+            None => match self.format {
+                Format::Json => stdout(&crate::report::to_json(&report)?),
+                Format::Csv => stdout(&report.summary()),
+            },
+        }
+    }
+}
+
+/// `granbc sweep` for the application of the scene.
+struct SweepVisit {
+    text: String,
+    spec: SweepSpec,
+    out: Option<PathBuf>,
+    format: Format,
+    progress: bool,
+}
+
+impl AppVisitor for SweepVisit {
+    type Output = Result<(), CliError>;
+    fn visit<A: Application>(self) -> Result<(), CliError> {
+        let doc = parse_scene::<A>(&self.text)?;
+        let table = run_sweep(&doc, &self.spec, self.progress)?;
+        match self.out {
+            Some(dir) => {
+                for f in table.write(&dir, self.format)? {
+                    eprintln!("wrote {}", f.display());
+                }
+                Ok(())
+            }
+            None => stdout(&table.text(self.format)?),
+        }
+    }
+}
+
+/// `granbc describe` for the application of the scene.
+struct DescribeVisit {
+    text: String,
+}
+
+impl AppVisitor for DescribeVisit {
+    type Output = Result<(), CliError>;
+    fn visit<A: Application>(self) -> Result<(), CliError> {
+        let doc = parse_scene::<A>(&self.text)?;
+        stdout(&A::describe(&doc.scene)?)
+    }
+}
+
 /// Runs a parsed command, writing to stdout (and the progress bar to stderr).
 ///
 /// # Errors
@@ -114,21 +184,16 @@ pub fn execute(cli: Cli) -> Result<(), CliError> {
             format,
             plot,
         } => {
-            let doc = load_scene(&scene)?;
-            let report = run_scene(&doc.scene)?;
-            match out {
-                Some(dir) => {
-                    for f in report.write(&dir, format, plot)? {
-                        eprintln!("wrote {}", f.display());
-                    }
-                    Ok(())
-                }
-                None if plot => Err(CliError::Sweep("--plot needs --out DIR".into())),
-                None => match format {
-                    Format::Json => stdout(&report.json()?),
-                    Format::Csv => stdout(&report.summary()),
+            let (text, name) = read_scene(&scene)?;
+            with_application(
+                &name,
+                RunVisit {
+                    text,
+                    out,
+                    format,
+                    plot,
                 },
-            }
+            )?
         }
         Command::Sweep {
             scene,
@@ -148,7 +213,7 @@ pub fn execute(cli: Cli) -> Result<(), CliError> {
             format,
             quiet,
         } => {
-            let doc = load_scene(&scene)?;
+            let (text, name) = read_scene(&scene)?;
             let mut axes = vec![Axis {
                 key: param,
                 from,
@@ -183,20 +248,20 @@ pub fn execute(cli: Cli) -> Result<(), CliError> {
                 complement,
                 same,
             };
-            let table = run_sweep(&doc, &spec, !quiet)?;
-            match out {
-                Some(dir) => {
-                    for f in table.write(&dir, format)? {
-                        eprintln!("wrote {}", f.display());
-                    }
-                    Ok(())
-                }
-                None => stdout(&table.text(format)?),
-            }
+            with_application(
+                &name,
+                SweepVisit {
+                    text,
+                    spec,
+                    out,
+                    format,
+                    progress: !quiet,
+                },
+            )?
         }
         Command::Describe { scene } => {
-            let doc = load_scene(&scene)?;
-            stdout(&doc.scene.describe()?)
+            let (text, name) = read_scene(&scene)?;
+            with_application(&name, DescribeVisit { text })?
         }
     }
 }

@@ -1,8 +1,11 @@
-//! The `granbc` command: steady flows of Chapter 4 from TOML scene files.
+//! The `granbc` command: granular flows at vibrating surfaces from TOML scene files.
 //!
-//! This crate owns every file format of granbc (the incline layer owns scenes and models):
-//! TOML scenes in ([`scene_io`]), CSV, JSON and SVG out ([`report`], [`sweep`]). The binary
-//! `granbc` has three subcommands:
+//! This crate owns every file format of granbc (the applications own scenes and models):
+//! TOML scenes in ([`scene_io`]), CSV, JSON and SVG out ([`report`], [`sweep`]). `run`,
+//! `sweep` and `describe` are written once against the [`app::Application`] trait; a scene
+//! file names its application in the top-level key `application` (absent: `incline`), and
+//! each application implements the trait in its own module ([`incline`]: Chapter 4). The
+//! binary `granbc` has three subcommands:
 //!
 //! - `granbc run SCENE.toml [--out DIR] [--format csv|json] [--plot]` — every steady flow of
 //!   the scene, its scalars (β, ṁ (4.24), slip, u_top, u_bottom, ū, ν̄, w̄, w_top, w_base)
@@ -16,11 +19,13 @@
 //! A bad scene names the key and its allowed range ([`CliError`]); no input makes it panic.
 //!
 //! ```
+//! use granbc_cli::app::Application;
+//! use granbc_cli::incline::Incline;
 //! use granbc_cli::scene_io::parse_scene;
-//! use granbc_cli::report::run_scene;
 //!
 //! // Fig. 4.2: a horizontal bed (φ = 0) vibrated normally, α = 2, V_n² = 3, θ = π/6.
-//! let doc = parse_scene(r#"
+//! let doc = parse_scene::<Incline>(r#"
+//!     application = "incline"
 //!     [material]
 //!     e = 0.9
 //!     e_w = 0.9
@@ -36,19 +41,21 @@
 //!     [solver]
 //!     preset = "fast"
 //! "#)?;
-//! let report = run_scene(&doc.scene)?;
+//! let report = Incline::run(&doc.scene)?;
 //! assert_eq!(report.solutions.len(), 1);
 //! let json: serde_json::Value = serde_json::from_str(&report.json()?).unwrap();
 //! assert_eq!(json["solutions"][0]["profiles"]["Y"].as_array().unwrap().len(), 101);
 //!
 //! // An unknown key is refused and named with its full path.
-//! let err = parse_scene("[material]\ne = 0.9\ne_w = 0.9\nnu_max = 0.6\n").unwrap_err();
+//! let err = parse_scene::<Incline>("[material]\ne = 0.9\ne_w = 0.9\nnu_max = 0.6\n").unwrap_err();
 //! assert_eq!(err.key(), Some("material.nu_max"));
 //! # Ok::<(), granbc_cli::CliError>(())
 //! ```
 
+pub mod app;
 pub mod cli;
 mod error;
+pub mod incline;
 pub mod range;
 pub mod report;
 pub mod scene_io;

@@ -1,18 +1,77 @@
-//! Scene files: TOML text → validated [`Scene`], with errors that name the dotted key, and
-//! edits of one key (for sweeps) on the parsed document.
+//! Scene files: TOML text → the application it names ([`crate::app`]) and its validated
+//! scene, with errors that name the dotted key, and edits of one key (for sweeps) on the
+//! parsed document.
 
 use crate::CliError;
-use incline::Scene;
+use crate::app::{APPLICATION_KEY, Application, DEFAULT_APPLICATION};
+use serde::de::DeserializeOwned;
 use std::path::Path;
 
-/// A scene as read from a file: the parsed document (edited by sweeps) and the scene it
-/// deserializes to.
-#[derive(Debug, Clone)]
-pub struct SceneDoc {
-    /// The TOML document.
+/// A scene as read from a file: the parsed document without the `application` key (edited
+/// by sweeps) and the scene it deserializes to.
+#[derive(Debug)]
+pub struct SceneDoc<A: Application> {
+    /// The TOML document (without [`APPLICATION_KEY`]).
     pub table: toml::Table,
-    /// The scene (already validated by [`Scene::validate`]).
-    pub scene: Scene,
+    /// The scene (already validated by [`Application::validate`]).
+    pub scene: A::Scene,
+}
+
+impl<A: Application> Clone for SceneDoc<A> {
+    fn clone(&self) -> Self {
+        SceneDoc {
+            table: self.table.clone(),
+            scene: self.scene.clone(),
+        }
+    }
+}
+
+fn syntax(e: impl std::fmt::Display) -> CliError {
+    CliError::Syntax {
+        message: e.to_string(),
+    }
+}
+
+/// The application a scene text names in its top-level `application` key
+/// ([`DEFAULT_APPLICATION`] without one).
+///
+/// # Errors
+/// [`CliError::Syntax`] for text that is not TOML; [`CliError::BadValue`] (key
+/// `application`) for a value that is not a string.
+pub fn application_of(text: &str) -> Result<String, CliError> {
+    let table: toml::Table = text.parse().map_err(syntax)?;
+    match table.get(APPLICATION_KEY) {
+        None => Ok(DEFAULT_APPLICATION.to_string()),
+        Some(toml::Value::String(name)) => Ok(name.clone()),
+        Some(other) => Err(CliError::BadValue {
+            key: APPLICATION_KEY.into(),
+            message: format!("takes the name of an application as a string, got {other}"),
+            line: None,
+        }),
+    }
+}
+
+/// The text with the top-level `application = …` entry blanked (spaces, newlines kept), so
+/// that the application's scene type, which refuses unknown keys, reads the rest with the
+/// same line numbers.
+fn without_application_key(text: &str) -> Result<String, CliError> {
+    let doc = toml::de::DeTable::parse(text).map_err(syntax)?;
+    let Some((key, value)) = doc
+        .get_ref()
+        .iter()
+        .find(|(k, _)| k.get_ref().as_ref() == APPLICATION_KEY)
+    else {
+        return Ok(text.to_string());
+    };
+    let range = key.span().start..value.span().end;
+    let mut bytes = text.as_bytes().to_vec();
+    for b in &mut bytes[range] {
+        if *b != b'\n' {
+            *b = b' ';
+        }
+    }
+    // Only ASCII bytes inside the entry's span were replaced by ASCII spaces.
+    String::from_utf8(bytes).map_err(syntax)
 }
 
 /// 1-based line of a byte offset.
@@ -37,11 +96,11 @@ fn backticked(s: &str) -> Option<&str> {
 ///
 /// # Errors
 /// [`CliError::Syntax`], [`CliError::UnknownKey`], [`CliError::BadValue`].
-pub fn deserialize_scene(text: &str) -> Result<Scene, CliError> {
-    let de = toml::Deserializer::parse(text).map_err(|e| CliError::Syntax {
-        message: e.to_string(),
-    })?;
-    serde_path_to_error::deserialize::<_, Scene>(de).map_err(|e| {
+pub fn deserialize_scene<S: DeserializeOwned>(text: &str) -> Result<S, CliError> {
+    let stripped = without_application_key(text)?;
+    let text = stripped.as_str();
+    let de = toml::Deserializer::parse(text).map_err(syntax)?;
+    serde_path_to_error::deserialize::<_, S>(de).map_err(|e| {
         let path = e.path().to_string();
         let inner = e.into_inner();
         let line = inner.span().map(|s| line_of(text, s.start));
@@ -91,30 +150,47 @@ pub fn deserialize_scene(text: &str) -> Result<Scene, CliError> {
     })
 }
 
-/// Parses and validates a scene from TOML text.
+/// Parses and validates a scene of application `A` from TOML text.
 ///
 /// # Errors
-/// As [`deserialize_scene`], and the range errors of [`Scene::validate`] mapped to the
+/// As [`deserialize_scene`]; [`CliError::BadValue`] (key `application`) when the text names
+/// another application; and the range errors of [`Application::validate`], which name the
 /// scene keys ([`CliError::OutOfRange`], [`CliError::KeyChoice`]).
-pub fn parse_scene(text: &str) -> Result<SceneDoc, CliError> {
-    let table: toml::Table = text.parse().map_err(|e: toml::de::Error| CliError::Syntax {
-        message: e.to_string(),
-    })?;
-    let scene = deserialize_scene(text)?;
-    scene.validate()?;
+pub fn parse_scene<A: Application>(text: &str) -> Result<SceneDoc<A>, CliError> {
+    let name = application_of(text)?;
+    if name != A::NAME {
+        return Err(CliError::BadValue {
+            key: APPLICATION_KEY.into(),
+            message: format!("the scene is for `{name}`, not `{}`", A::NAME),
+            line: None,
+        });
+    }
+    let mut table: toml::Table = text.parse().map_err(syntax)?;
+    table.remove(APPLICATION_KEY);
+    let scene: A::Scene = deserialize_scene(text)?;
+    A::validate(&scene)?;
     Ok(SceneDoc { table, scene })
 }
 
-/// Reads and validates a scene file.
+/// Reads a scene file: its text and the application it names.
 ///
 /// # Errors
-/// [`CliError::Io`] and those of [`parse_scene`].
-pub fn load_scene(path: &Path) -> Result<SceneDoc, CliError> {
+/// [`CliError::Io`] and those of [`application_of`].
+pub fn read_scene(path: &Path) -> Result<(String, String), CliError> {
     let text = std::fs::read_to_string(path).map_err(|source| CliError::Io {
         path: path.to_path_buf(),
         source,
     })?;
-    parse_scene(&text)
+    let name = application_of(&text)?;
+    Ok((text, name))
+}
+
+/// Reads and validates a scene file of application `A`.
+///
+/// # Errors
+/// [`CliError::Io`] and those of [`parse_scene`].
+pub fn load_scene<A: Application>(path: &Path) -> Result<SceneDoc<A>, CliError> {
+    parse_scene(&read_scene(path)?.0)
 }
 
 /// The document path of a dotted scene key: `vibration.alpha` (the variant omitted) means
@@ -182,11 +258,9 @@ pub fn set_key(table: &mut toml::Table, key: &str, value: f64) -> Result<(), Cli
 ///
 /// # Errors
 /// As [`parse_scene`].
-pub fn scene_from_table(table: &toml::Table) -> Result<Scene, CliError> {
-    let text = toml::to_string(table).map_err(|e| CliError::Syntax {
-        message: e.to_string(),
-    })?;
-    let scene = deserialize_scene(&text)?;
-    scene.validate()?;
+pub fn scene_from_table<A: Application>(table: &toml::Table) -> Result<A::Scene, CliError> {
+    let text = toml::to_string(table).map_err(syntax)?;
+    let scene: A::Scene = deserialize_scene(&text)?;
+    A::validate(&scene)?;
     Ok(scene)
 }

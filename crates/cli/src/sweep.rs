@@ -7,10 +7,10 @@
 //! whatever thread runs it, so the table is byte-identical to a serial run (tested with a
 //! one-thread pool).
 
-use crate::report::{Format, SCALAR_COLUMNS, Settings, num, scalar_values};
+use crate::app::Application;
+use crate::report::{Format, num, to_json};
 use crate::scene_io::{SceneDoc, canonical_key, scene_from_table, set_key};
 use crate::{CliError, report};
-use incline::{Model, Scalars, Scene};
 use rayon::prelude::*;
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -93,39 +93,43 @@ pub struct SweepSpec {
 
 /// One solution at a sweep point.
 #[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct PointSolution {
+pub struct PointSolution<S> {
     /// `#1`, `#2`, ….
     pub label: String,
     /// Its scalars.
-    pub scalars: Scalars,
+    pub scalars: S,
 }
 
 /// One grid point.
 #[derive(Debug, Clone, PartialEq)]
-pub struct SweepPoint {
+pub struct SweepPoint<S> {
     /// The axis values.
     pub params: Vec<f64>,
-    /// The steady flows, or why there are none (the error message).
-    pub outcome: Result<Vec<PointSolution>, String>,
+    /// The solutions, or why there are none (the error message).
+    pub outcome: Result<Vec<PointSolution<S>>, String>,
 }
 
-/// The result of a sweep.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SweepTable {
+/// The result of a sweep of application `A`.
+#[derive(Debug)]
+pub struct SweepTable<A: Application> {
     /// The canonical dotted keys of the axes.
     pub keys: Vec<String>,
     /// The complement key and total, if any.
     pub complement: Option<(String, f64)>,
     /// The base scene.
-    pub scene: Scene,
+    pub scene: A::Scene,
     /// Solver settings of the base scene.
-    pub settings: Settings,
+    pub settings: A::Settings,
     /// Points in grid order.
-    pub points: Vec<SweepPoint>,
+    pub points: Vec<SweepPoint<A::Scalars>>,
 }
 
 /// The edited scene of one point.
-fn point_scene(doc: &SceneDoc, spec: &SweepSpec, params: &[f64]) -> Result<Scene, CliError> {
+fn point_scene<A: Application>(
+    doc: &SceneDoc<A>,
+    spec: &SweepSpec,
+    params: &[f64],
+) -> Result<A::Scene, CliError> {
     let mut table = doc.table.clone();
     for (axis, v) in spec.axes.iter().zip(params) {
         set_key(&mut table, &axis.key, *v)?;
@@ -138,20 +142,19 @@ fn point_scene(doc: &SceneDoc, spec: &SweepSpec, params: &[f64]) -> Result<Scene
             set_key(&mut table, key, *v)?;
         }
     }
-    scene_from_table(&table)
+    scene_from_table::<A>(&table)
 }
 
-fn solve_point(doc: &SceneDoc, spec: &SweepSpec, params: Vec<f64>) -> SweepPoint {
+fn solve_point<A: Application>(
+    doc: &SceneDoc<A>,
+    spec: &SweepSpec,
+    params: Vec<f64>,
+) -> SweepPoint<A::Scalars> {
     let outcome = point_scene(doc, spec, &params)
-        .and_then(|scene| Ok(Model::new(&scene)?.solve()?))
-        .map(|flows| {
-            flows
-                .solutions
-                .iter()
-                .map(|s| PointSolution {
-                    label: format!("#{}", s.label),
-                    scalars: s.scalars,
-                })
+        .and_then(|scene| Ok(A::solve_point(&scene)?))
+        .map(|sols| {
+            sols.into_iter()
+                .map(|(label, scalars)| PointSolution { label, scalars })
                 .collect()
         })
         .map_err(|e| e.to_string());
@@ -166,7 +169,11 @@ fn solve_point(doc: &SceneDoc, spec: &SweepSpec, params: Vec<f64>) -> SweepPoint
 /// key or a key conflict at the first point ([`CliError::UnknownKey`], [`CliError::BadValue`],
 /// [`CliError::KeyChoice`]). A point without a steady flow is not an error: its row carries
 /// the reason.
-pub fn run_sweep(doc: &SceneDoc, spec: &SweepSpec, progress: bool) -> Result<SweepTable, CliError> {
+pub fn run_sweep<A: Application>(
+    doc: &SceneDoc<A>,
+    spec: &SweepSpec,
+    progress: bool,
+) -> Result<SweepTable<A>, CliError> {
     if spec.axes.is_empty() || spec.axes.len() > 2 {
         return Err(CliError::Sweep(format!(
             "one or two parameters, got {}",
@@ -196,7 +203,7 @@ pub fn run_sweep(doc: &SceneDoc, spec: &SweepSpec, progress: bool) -> Result<Swe
     {
         return Err(e);
     }
-    let settings = Settings::from_record(Model::new(&doc.scene)?.solver_record());
+    let settings = A::settings(&doc.scene)?;
     let bar = if progress {
         let bar = indicatif::ProgressBar::new(points.len() as u64);
         if let Ok(style) = indicatif::ProgressStyle::with_template(
@@ -208,7 +215,7 @@ pub fn run_sweep(doc: &SceneDoc, spec: &SweepSpec, progress: bool) -> Result<Swe
     } else {
         indicatif::ProgressBar::hidden()
     };
-    let results: Vec<SweepPoint> = points
+    let results: Vec<SweepPoint<A::Scalars>> = points
         .into_par_iter()
         .map(|p| {
             let r = solve_point(doc, spec, p);
@@ -239,22 +246,22 @@ fn quote(s: &str) -> String {
 }
 
 #[derive(Serialize)]
-struct JsonPoint<'a> {
+struct JsonPoint<'a, S> {
     params: serde_json::Map<String, serde_json::Value>,
-    solutions: &'a [PointSolution],
+    solutions: &'a [PointSolution<S>],
     error: Option<&'a str>,
 }
 
 #[derive(Serialize)]
-struct JsonSweep<'a> {
-    scene: &'a Scene,
-    settings: &'a Settings,
+struct JsonSweep<'a, Sc, Se, S> {
+    scene: &'a Sc,
+    settings: &'a Se,
     parameters: &'a [String],
     complement: Option<serde_json::Value>,
-    points: Vec<JsonPoint<'a>>,
+    points: Vec<JsonPoint<'a, S>>,
 }
 
-impl SweepTable {
+impl<A: Application> SweepTable<A> {
     /// The CSV table: the axis keys, `label`, the scalars and `error`; one row per solution
     /// (a point with several flows has several rows), one row with the error for a point with
     /// none.
@@ -262,7 +269,7 @@ impl SweepTable {
         let mut s = format!(
             "{},label,{},error\n",
             self.keys.join(","),
-            SCALAR_COLUMNS.join(",")
+            A::SCALAR_COLUMNS.join(",")
         );
         for p in &self.points {
             let params: Vec<String> = p.params.iter().map(|v| num(*v)).collect();
@@ -270,7 +277,7 @@ impl SweepTable {
                 Ok(sols) => {
                     for sol in sols {
                         let cells: Vec<String> =
-                            scalar_values(&sol.scalars).iter().map(|v| num(*v)).collect();
+                            A::scalar_values(&sol.scalars).iter().map(|v| num(*v)).collect();
                         let _ = writeln!(s, "{},{},{},", params.join(","), sol.label, cells.join(","));
                     }
                 }
@@ -279,7 +286,7 @@ impl SweepTable {
                         s,
                         "{},,{}{}",
                         params.join(","),
-                        ",".repeat(SCALAR_COLUMNS.len()),
+                        ",".repeat(A::SCALAR_COLUMNS.len()),
                         quote(e)
                     );
                 }
@@ -302,7 +309,7 @@ impl SweepTable {
                 for (k, v) in self.keys.iter().zip(&p.params) {
                     params.insert(k.clone(), serde_json::json!(v));
                 }
-                let (solutions, error): (&[PointSolution], Option<&str>) = match &p.outcome {
+                let (solutions, error): (&[PointSolution<A::Scalars>], Option<&str>) = match &p.outcome {
                     Ok(s) => (s, None),
                     Err(e) => (&[], Some(e)),
                 };
@@ -323,13 +330,7 @@ impl SweepTable {
                 .map(|(k, t)| serde_json::json!({ "key": k, "total_minus_first_parameter": t })),
             points,
         };
-        let mut s = serde_json::to_string_pretty(&doc).map_err(|e| CliError::BadValue {
-            key: ".".into(),
-            message: e.to_string(),
-            line: None,
-        })?;
-        s.push('\n');
-        Ok(s)
+        to_json(&doc)
     }
 
     /// The table in `format`.

@@ -108,6 +108,15 @@ pub enum InclineError {
         "the base energy residual vanishes for every w_top (no energy supply or dissipation): the temperature is undetermined"
     )]
     Indeterminate,
+    /// The vibration's second moment B is not positive semidefinite (|b_ij| above
+    /// √(V_i² V_j²)), eq. (3.41).
+    #[error(
+        "scene keys vibration.statistical.b12, b13, b23 (or zeta_deg): the second moment B is not positive semidefinite (smallest principal minor {min_minor:e}); |b_ij| must not exceed sqrt(V_i^2 V_j^2)"
+    )]
+    VibrationNotPositive {
+        /// The smallest principal minor of B.
+        min_minor: f64,
+    },
     /// A closure error.
     #[error(transparent)]
     Kinetic(#[from] KineticError),

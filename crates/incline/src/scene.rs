@@ -5,8 +5,9 @@
 //! validated closure, bumpy boundary and solver settings. No file format is chosen here: the
 //! CLI reads and writes scenes.
 
+use boundary::BoundaryError;
 use boundary::vibration::{Harmonic, HarmonicAxis, Vibration, VibrationStats};
-use geometry::BumpyWall;
+use geometry::{BumpyWall, GeometryError};
 use serde::{Deserialize, Serialize};
 
 use crate::InclineError;
@@ -609,11 +610,11 @@ impl Scene {
                     theta > 0.0 && theta <= std::f64::consts::FRAC_PI_2,
                     "(0, pi/2]",
                 )?;
-                let w = BumpyWall::from_theta(theta)?;
+                let w = BumpyWall::from_theta(theta).map_err(wall_error)?;
                 match b.sigma_bar_over_sigma {
                     Some(r) => {
                         check("base.sigma_bar_over_sigma", r, r > 0.5, "(1/2, inf)")?;
-                        Ok(w.with_sigma_bar_ratio(r)?)
+                        w.with_sigma_bar_ratio(r).map_err(wall_error)
                     }
                     None => Ok(w),
                 }
@@ -628,7 +629,7 @@ impl Scene {
                 check("base.d", d, d > 0.0, "(0, inf)")?;
                 check("base.s", s, s >= 0.0, "[0, inf)")?;
                 check("base.sigma", sigma, sigma > 0.0, "(0, inf)")?;
-                Ok(BumpyWall::from_spheres(d, s, sigma)?)
+                BumpyWall::from_spheres(d, s, sigma).map_err(wall_error)
             }
             _ => Err(InclineError::KeyChoice {
                 keys: "base.theta, base.d, base.s, base.sigma",
@@ -653,7 +654,7 @@ impl Scene {
                     }
                     None => v.b12,
                 };
-                Ok(Vibration::from_statistics(VibrationStats {
+                Vibration::from_statistics(VibrationStats {
                     alpha: v.alpha,
                     vt2: v.vt2,
                     vn2: v.vn2,
@@ -661,7 +662,8 @@ impl Scene {
                     b12,
                     b13: v.b13,
                     b23: v.b23,
-                })?)
+                })
+                .map_err(vibration_error)
             }
             VibrationSpec::Harmonic(h) => {
                 let axis = |a: AxisMotion| HarmonicAxis {
@@ -669,14 +671,72 @@ impl Scene {
                     multiple: a.multiple,
                     phase: a.phase_deg.to_radians(),
                 };
-                Ok(Vibration::from_harmonic(Harmonic {
+                Vibration::from_harmonic(Harmonic {
                     axes: [axis(h.t), axis(h.n), axis(h.tau)],
                     omega: h.omega,
                     sigma: h.sigma,
                     g: h.g,
-                })?)
+                })
+                .map_err(vibration_error)
             }
         }
+    }
+}
+
+/// A vibration constructor's error with the scene key of the parameter it names (the
+/// boundary layer names parameters as the dissertation does).
+fn vibration_error(e: BoundaryError) -> InclineError {
+    match e {
+        BoundaryError::OutOfRange { name, value, range } => {
+            let key = match name {
+                "alpha" => "vibration.statistical.alpha",
+                "V_t^2" => "vibration.statistical.vt2",
+                "V_n^2" => "vibration.statistical.vn2",
+                "V_tau^2" => "vibration.statistical.vtau2",
+                "omega" => "vibration.harmonic.omega",
+                "sigma" => "vibration.harmonic.sigma",
+                "g" => "vibration.harmonic.g",
+                "b12" => "vibration.statistical.b12",
+                "b13" => "vibration.statistical.b13",
+                "b23" => "vibration.statistical.b23",
+                "A_1" => "vibration.harmonic.t.amplitude",
+                "A_2" => "vibration.harmonic.n.amplitude",
+                "A_3" => "vibration.harmonic.tau.amplitude",
+                "zeta_1" => "vibration.harmonic.t.phase_deg",
+                "zeta_2" => "vibration.harmonic.n.phase_deg",
+                "zeta_3" => "vibration.harmonic.tau.phase_deg",
+                "n_i" => "vibration.harmonic.*.multiple",
+                _ => "vibration",
+            };
+            InclineError::OutOfRange { key, value, range }
+        }
+        BoundaryError::FractionSum { sum } => InclineError::OutOfRange {
+            key: "vibration.statistical.vt2 + vn2 + vtau2",
+            value: sum,
+            range: "{3} (eq. (3.41))",
+        },
+        BoundaryError::NotPositiveSemidefinite { min_minor } => {
+            InclineError::VibrationNotPositive { min_minor }
+        }
+        other => InclineError::Boundary(other),
+    }
+}
+
+/// A bumpy-wall constructor's error with the scene key of the parameter it names.
+fn wall_error(e: GeometryError) -> InclineError {
+    match e {
+        GeometryError::OutOfRange { name, value, range } => {
+            let key = match name {
+                "theta" => "base.theta",
+                "sigma_bar/sigma" | "sigma_bar_over_sigma" => "base.sigma_bar_over_sigma",
+                "d" => "base.d",
+                "s" => "base.s",
+                "sigma" => "base.sigma",
+                _ => "base",
+            };
+            InclineError::OutOfRange { key, value, range }
+        }
+        other => InclineError::Geometry(other),
     }
 }
 

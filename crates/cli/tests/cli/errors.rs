@@ -3,7 +3,7 @@
 
 use crate::example;
 use granbc_cli::CliError;
-use granbc_cli::report::run_scene;
+use granbc_cli::incline::{Incline, run_scene};
 use granbc_cli::scene_io::parse_scene;
 use granbc_cli::sweep::{Axis, SweepSpec, run_sweep};
 
@@ -20,7 +20,7 @@ fn fig09() -> String {
 #[test]
 fn unknown_key_is_named_with_its_path_and_the_allowed_keys() {
     let text = fig09().replace("m_t = 6.6", "m_t = 6.6\nmt = 3");
-    let e = parse_scene(&text).unwrap_err();
+    let e = parse_scene::<Incline>(&text).unwrap_err();
     let msg = e.to_string();
     assert!(
         matches!(e, CliError::UnknownKey { ref key, line: Some(_), .. } if key == "flow.mt"),
@@ -29,9 +29,10 @@ fn unknown_key_is_named_with_its_path_and_the_allowed_keys() {
     assert!(msg.contains("`m_t`") && msg.contains("`phi_deg`"), "{msg}");
     assert_eq!(e.exit_code(), 2);
     // An unknown table and an unknown vibration form.
-    let e = parse_scene(&format!("{}\n[solvr]\npreset = \"fast\"\n", fig09())).unwrap_err();
+    let e = parse_scene::<Incline>(&format!("{}\n[solvr]\npreset = \"fast\"\n", fig09())).unwrap_err();
     assert_eq!(e.key(), Some("solvr"), "{e}");
-    let e = parse_scene(&fig09().replace("[flow]", "[vibration.random]\nalpha = 1.0\n[flow]")).unwrap_err();
+    let e = parse_scene::<Incline>(&fig09().replace("[flow]", "[vibration.random]\nalpha = 1.0\n[flow]"))
+        .unwrap_err();
     assert_eq!(e.key(), Some("vibration.random"), "{e}");
     assert!(e.to_string().contains("`statistical`"), "{e}");
 }
@@ -71,7 +72,7 @@ fn out_of_range_values_name_key_and_range() {
         ),
     ];
     for (text, key, range) in cases {
-        let e = parse_scene(&text).unwrap_err();
+        let e = parse_scene::<Incline>(&text).unwrap_err();
         let msg = e.to_string();
         assert_eq!(e.key(), Some(key), "{msg}");
         assert!(msg.contains(range), "{msg}");
@@ -81,14 +82,14 @@ fn out_of_range_values_name_key_and_range() {
 
 #[test]
 fn wrong_types_and_missing_keys() {
-    let e = parse_scene(&fig09().replace("m_t = 6.6", "m_t = \"six\"")).unwrap_err();
+    let e = parse_scene::<Incline>(&fig09().replace("m_t = 6.6", "m_t = \"six\"")).unwrap_err();
     assert!(
         matches!(e, CliError::BadValue { ref key, .. } if key == "flow.m_t"),
         "{e}"
     );
-    let e = parse_scene("[material]\ne = 0.9\ne_w = 0.9\n[flow]\nm_t = 1.0\n").unwrap_err();
+    let e = parse_scene::<Incline>("[material]\ne = 0.9\ne_w = 0.9\n[flow]\nm_t = 1.0\n").unwrap_err();
     assert_eq!(e.key(), Some("base"), "{e}");
-    let e = parse_scene(&fig09().replace("m_t = 6.6", "m_t = 6.6\nw_top = 0.3")).unwrap_err();
+    let e = parse_scene::<Incline>(&fig09().replace("m_t = 6.6", "m_t = 6.6\nw_top = 0.3")).unwrap_err();
     assert!(matches!(e, CliError::KeyChoice { .. }), "{e}");
     assert!(e.to_string().contains("flow.m_t, flow.w_top"), "{e}");
 }
@@ -103,16 +104,16 @@ fn garbage_never_panics() {
         "\u{0}\u{1}",
         "[flow]\nphi_deg = inf",
     ] {
-        assert!(parse_scene(text).is_err(), "{text:?} was accepted");
+        assert!(parse_scene::<Incline>(text).is_err(), "{text:?} was accepted");
     }
 }
 
 #[test]
 fn phi_above_the_steady_range_says_so_and_gives_the_range() {
-    let doc = parse_scene(&fig09().replace("phi_deg = 13.5", "phi_deg = 20.0")).unwrap();
+    let doc = parse_scene::<Incline>(&fig09().replace("phi_deg = 13.5", "phi_deg = 20.0")).unwrap();
     let e = run_scene(&doc.scene).unwrap_err();
     let msg = e.to_string();
-    assert!(matches!(e, CliError::NoSteadyFlow { .. }), "{msg}");
+    assert!(matches!(e, CliError::NoSolution { .. }), "{msg}");
     assert_eq!(e.exit_code(), 3);
     assert!(
         msg.contains("w_top in [0.000001, 20]"),
@@ -131,7 +132,7 @@ fn phi_above_the_steady_range_says_so_and_gives_the_range() {
 
 #[test]
 fn bad_sweeps_are_refused() {
-    let doc = parse_scene(&fig09()).unwrap();
+    let doc = parse_scene::<Incline>(&fig09()).unwrap();
     let spec = |key: &str, steps| SweepSpec {
         axes: vec![Axis {
             key: key.into(),

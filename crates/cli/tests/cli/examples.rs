@@ -2,7 +2,7 @@
 //! covered.
 
 use crate::{example, examples_dir};
-use granbc_cli::report::run_scene;
+use granbc_cli::incline::{Incline, run_scene};
 use granbc_cli::scene_io::load_scene;
 
 /// The example of each figure family of Chapter 4 (Figs. 4.2-4.17).
@@ -38,7 +38,7 @@ fn every_example_solves() {
         .collect();
     entries.sort();
     for path in entries {
-        let doc = load_scene(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let doc = load_scene::<Incline>(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         let text = doc
             .scene
             .describe()
@@ -48,9 +48,9 @@ fn every_example_solves() {
         assert!(!report.solutions.is_empty(), "{}", path.display());
         for sol in &report.solutions {
             let s = &sol.scalars;
-            for (name, v) in granbc_cli::report::SCALAR_COLUMNS
+            for (name, v) in granbc_cli::incline::SCALAR_COLUMNS
                 .iter()
-                .zip(granbc_cli::report::scalar_values(s))
+                .zip(granbc_cli::incline::scalar_values(s))
             {
                 assert!(v.is_finite(), "{}: {name} = {v}", path.display());
             }
@@ -78,7 +78,7 @@ fn every_example_solves() {
 
 #[test]
 fn fig4_09_has_three_flows() {
-    let doc = load_scene(&example("fig4_09_three_flows")).unwrap();
+    let doc = load_scene::<Incline>(&example("fig4_09_three_flows")).unwrap();
     let report = run_scene(&doc.scene).unwrap();
     let labels: Vec<&str> = report.solutions.iter().map(|s| s.label.as_str()).collect();
     assert_eq!(labels, ["#1", "#2", "#3"]);

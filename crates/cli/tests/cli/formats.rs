@@ -2,13 +2,15 @@
 //! arrays), the CSV files and the SVG plots.
 
 use crate::{example, scratch};
-use granbc_cli::report::{Format, SCALAR_COLUMNS, run_scene};
+use granbc_cli::app::Report;
+use granbc_cli::incline::{Incline, SCALAR_COLUMNS, run_scene};
+use granbc_cli::report::Format;
 use granbc_cli::scene_io::load_scene;
 use incline::Scene;
 
 #[test]
 fn json_schema_and_scene_echo() {
-    let doc = load_scene(&example("fig4_09_three_flows")).unwrap();
+    let doc = load_scene::<Incline>(&example("fig4_09_three_flows")).unwrap();
     let report = run_scene(&doc.scene).unwrap();
     let v: serde_json::Value = serde_json::from_str(&report.json().unwrap()).unwrap();
     for key in ["scene", "settings", "solutions", "rejected"] {
@@ -54,7 +56,7 @@ fn json_schema_and_scene_echo() {
 
 #[test]
 fn csv_and_svg_files() {
-    let doc = load_scene(&example("fig4_09_three_flows")).unwrap();
+    let doc = load_scene::<Incline>(&example("fig4_09_three_flows")).unwrap();
     let report = run_scene(&doc.scene).unwrap();
     let dir = scratch("csv");
     let files = report.write(&dir, Format::Csv, true).unwrap();
@@ -94,7 +96,7 @@ fn csv_and_svg_files() {
 
 #[test]
 fn summary_lists_every_solution() {
-    let doc = load_scene(&example("fig4_09_three_flows")).unwrap();
+    let doc = load_scene::<Incline>(&example("fig4_09_three_flows")).unwrap();
     let text = run_scene(&doc.scene).unwrap().summary();
     assert!(text.starts_with("3 steady flows at phi = 13.5 deg"), "{text}");
     assert!(text.contains("\n#3 "), "{text}");

@@ -1,6 +1,7 @@
 //! Integration tests of the granbc command: every example scene, the JSON and CSV formats,
 //! error messages for bad scenes, sweeps (parallel = serial) and a smoke test of the binary.
 
+mod application;
 mod binary;
 mod errors;
 mod examples;

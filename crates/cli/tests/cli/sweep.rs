@@ -2,7 +2,8 @@
 //! sweep point equals the run of the same scene.
 
 use crate::example;
-use granbc_cli::report::{Format, run_scene};
+use granbc_cli::incline::{Incline, run_scene};
+use granbc_cli::report::Format;
 use granbc_cli::scene_io::{load_scene, parse_scene};
 use granbc_cli::sweep::{Axis, SweepSpec, run_sweep};
 
@@ -31,7 +32,7 @@ fn spec() -> SweepSpec {
 
 #[test]
 fn parallel_equals_serial_byte_for_byte() {
-    let doc = load_scene(&example("fig4_16_phase_180")).unwrap();
+    let doc = load_scene::<Incline>(&example("fig4_16_phase_180")).unwrap();
     let serial_pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().unwrap();
     let serial = serial_pool.install(|| run_sweep(&doc, &spec(), false)).unwrap();
     // The global pool, and an explicit 4-thread pool so the test is parallel on any machine.
@@ -52,13 +53,13 @@ fn parallel_equals_serial_byte_for_byte() {
 
 #[test]
 fn a_sweep_point_equals_the_run_of_its_scene() {
-    let doc = load_scene(&example("fig4_16_phase_180")).unwrap();
+    let doc = load_scene::<Incline>(&example("fig4_16_phase_180")).unwrap();
     let table = run_sweep(&doc, &spec(), false).unwrap();
     // Point (phi = 5, alpha = 2) against the edited scene run directly.
     let text = std::fs::read_to_string(example("fig4_16_phase_180"))
         .unwrap()
         .replace("phi_deg = 2.12", "phi_deg = 5.0");
-    let run = run_scene(&parse_scene(&text).unwrap().scene).unwrap();
+    let run = run_scene(&parse_scene::<Incline>(&text).unwrap().scene).unwrap();
     let point = table.points.iter().find(|p| p.params == [5.0, 2.0]).unwrap();
     let sols = point.outcome.as_ref().unwrap();
     assert_eq!(sols.len(), run.solutions.len());
@@ -67,7 +68,7 @@ fn a_sweep_point_equals_the_run_of_its_scene() {
 
 #[test]
 fn complement_and_same_keys() {
-    let doc = load_scene(&example("fig4_03_bed_normal_fraction")).unwrap();
+    let doc = load_scene::<Incline>(&example("fig4_03_bed_normal_fraction")).unwrap();
     let spec = SweepSpec {
         axes: vec![Axis {
             key: "vibration.vn2".into(),
@@ -92,7 +93,7 @@ fn complement_and_same_keys() {
     assert!(csv.starts_with("vibration.statistical.vn2,label,m_t,"), "{csv}");
     assert_eq!(csv.lines().count(), 5);
 
-    let doc = load_scene(&example("fig4_06_incline_range_theta")).unwrap();
+    let doc = load_scene::<Incline>(&example("fig4_06_incline_range_theta")).unwrap();
     let spec = SweepSpec {
         axes: vec![Axis {
             key: "material.e".into(),
@@ -113,7 +114,7 @@ fn complement_and_same_keys() {
 
 #[test]
 fn points_without_a_flow_are_rows_not_failures() {
-    let doc = load_scene(&example("fig4_09_three_flows")).unwrap();
+    let doc = load_scene::<Incline>(&example("fig4_09_three_flows")).unwrap();
     let spec = SweepSpec {
         axes: vec![Axis {
             key: "flow.phi_deg".into(),

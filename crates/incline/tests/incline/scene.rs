@@ -80,14 +80,37 @@ fn b23_is_refused_with_the_reason() {
 }
 
 #[test]
-fn vibration_errors_come_from_boundary() {
+fn vibration_errors_come_from_boundary_and_name_the_scene_key() {
+    // The boundary's check of eq. (3.41) (V_t² + V_n² + V_τ² = 3), reported under the keys.
     let mut s = base_scene();
     s.vibration = VibrationSpec::Statistical(StatisticalVibration {
         alpha: 1.0,
         vn2: 3.0,
         ..Default::default()
     });
-    assert!(matches!(s.validate(), Err(InclineError::Boundary(_))));
+    assert!(
+        matches!(
+            s.validate(),
+            Err(InclineError::OutOfRange { key: "vibration.statistical.vt2 + vn2 + vtau2", value, .. }) if value == 5.0
+        ),
+        "{:?}",
+        s.validate()
+    );
+    // A fraction outside [0, 3] names its own key.
+    s.vibration = VibrationSpec::Statistical(StatisticalVibration {
+        alpha: 1.0,
+        vt2: 0.0,
+        vn2: 3.5,
+        vtau2: -0.5,
+        ..Default::default()
+    });
+    assert!(matches!(
+        s.validate(),
+        Err(InclineError::OutOfRange {
+            key: "vibration.statistical.vn2",
+            ..
+        })
+    ));
 }
 
 #[test]

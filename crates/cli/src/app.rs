@@ -1,0 +1,177 @@
+//! What the command needs of an application: its scene type, how to validate, run, describe
+//! and sweep a scene, and how its errors name scene keys. `run`, `sweep` and `describe` are
+//! written once against [`Application`]; each application (today [`crate::incline::Incline`],
+//! Chapter 4) implements it in its own module.
+//!
+//! # Which application a scene file is for
+//! A scene file names its application in the top-level key `application` (e.g.
+//! `application = "incline"`); the rest of the file is that application's scene. A file
+//! without the key is an `incline` scene (the scenes of Chapter 4 predate the key).
+
+use crate::CliError;
+use crate::report::Format;
+use serde::Serialize;
+use serde::de::DeserializeOwned;
+
+/// The top-level scene key naming the application.
+pub const APPLICATION_KEY: &str = "application";
+
+/// The application of a scene file without [`APPLICATION_KEY`].
+pub const DEFAULT_APPLICATION: &str = crate::incline::Incline::NAME;
+
+/// The names of every application the command knows, in the order listed in messages.
+pub const APPLICATIONS: &[&str] = &[crate::incline::Incline::NAME];
+
+/// How an application's error reads to the command: the scene key it names, and whether the
+/// scene is at fault (exit code 2) or the model has no solution or the solver failed (3).
+#[derive(Debug, Clone, PartialEq)]
+pub enum ErrorKind {
+    /// A scene value outside its allowed range.
+    OutOfRange {
+        /// The dotted scene key.
+        key: String,
+        /// The value.
+        value: f64,
+        /// The allowed range.
+        range: String,
+    },
+    /// Keys that must be given together, or of which exactly one must be given.
+    KeyChoice {
+        /// The keys.
+        keys: String,
+        /// What is required.
+        reason: String,
+    },
+    /// The model has no solution for the scene (e.g. no steady state in the range searched),
+    /// in the application's words.
+    NoSolution {
+        /// What was searched and found.
+        message: String,
+    },
+    /// Any other failure of the model or the solver.
+    Failed,
+}
+
+/// An application's error, as the command reports it.
+pub trait AppError: std::error::Error + Send + Sync + 'static {
+    /// What kind of failure it is, with the scene key where it names one.
+    fn kind(&self) -> ErrorKind;
+}
+
+/// The result of `granbc run` for one scene.
+pub trait Report: Serialize {
+    /// A human-readable summary (what `run` prints without `--out`).
+    fn summary(&self) -> String;
+    /// The files `run --out DIR` writes, as (file name, text): the JSON object, or the CSV
+    /// tables; with `plot`, SVG plots too.
+    ///
+    /// # Errors
+    /// A [`CliError`] if a table cannot be produced.
+    fn files(&self, format: Format, plot: bool) -> Result<Vec<(String, String)>, CliError>;
+
+    /// Writes [`Self::files`] into `dir` (created if needed); returns the paths written.
+    ///
+    /// # Errors
+    /// [`CliError::Io`] and those of [`Self::files`].
+    fn write(
+        &self,
+        dir: &std::path::Path,
+        format: Format,
+        plot: bool,
+    ) -> Result<Vec<std::path::PathBuf>, CliError> {
+        crate::report::write_files(dir, &self.files(format, plot)?)
+    }
+}
+
+/// One application of the command.
+pub trait Application: Send + Sync + 'static {
+    /// The name a scene file gives in `application = "…"`.
+    const NAME: &'static str;
+    /// The scene (serde; unknown keys refused).
+    type Scene: Serialize + DeserializeOwned + Clone + Send + Sync;
+    /// The application's error.
+    type Error: AppError;
+    /// What `run` produces.
+    type Report: Report;
+    /// The scalars of one solution, as a sweep tabulates them.
+    type Scalars: Serialize + Clone + Send + Sync;
+    /// The solver settings a scene resolves to, as a sweep records them.
+    type Settings: Serialize + Clone + Send + Sync;
+    /// Column names of [`Self::scalar_values`], in order.
+    const SCALAR_COLUMNS: &'static [&'static str];
+
+    /// Checks every value of a scene.
+    ///
+    /// # Errors
+    /// The error names the key and its allowed range.
+    fn validate(scene: &Self::Scene) -> Result<(), Self::Error>;
+
+    /// The model terms the scene activates and the solver settings, as text.
+    ///
+    /// # Errors
+    /// As [`Self::validate`].
+    fn describe(scene: &Self::Scene) -> Result<String, Self::Error>;
+
+    /// The solver settings the scene resolves to.
+    ///
+    /// # Errors
+    /// As [`Self::validate`].
+    fn settings(scene: &Self::Scene) -> Result<Self::Settings, Self::Error>;
+
+    /// Solves a validated scene: every solution with its profiles.
+    ///
+    /// # Errors
+    /// A [`CliError`] saying why there is no solution (with hints where the application can
+    /// give them).
+    fn run(scene: &Self::Scene) -> Result<Self::Report, CliError>;
+
+    /// The solutions of one sweep point: (label, scalars) each.
+    ///
+    /// # Errors
+    /// The application's error (a point without a solution is a row with the reason).
+    fn solve_point(scene: &Self::Scene) -> Result<Vec<(String, Self::Scalars)>, Self::Error>;
+
+    /// The scalars in [`Self::SCALAR_COLUMNS`] order.
+    fn scalar_values(scalars: &Self::Scalars) -> Vec<f64>;
+}
+
+/// Something to do with the application a scene names: `visit::<A>()` is called with the
+/// application's type.
+pub trait AppVisitor {
+    /// What the visit returns.
+    type Output;
+    /// The work, for application `A`.
+    fn visit<A: Application>(self) -> Self::Output;
+}
+
+/// Calls `visitor` with the application called `name`.
+///
+/// # Errors
+/// [`CliError::UnknownKey`] (key `application`) for a name no application has.
+pub fn with_application<V: AppVisitor>(name: &str, visitor: V) -> Result<V::Output, CliError> {
+    match name {
+        crate::incline::Incline::NAME => Ok(visitor.visit::<crate::incline::Incline>()),
+        other => Err(CliError::BadValue {
+            key: APPLICATION_KEY.into(),
+            message: format!(
+                "unknown application `{other}`; one of {}",
+                APPLICATIONS.join(", ")
+            ),
+            line: None,
+        }),
+    }
+}
+
+impl<E: AppError> From<E> for CliError {
+    fn from(e: E) -> Self {
+        match e.kind() {
+            ErrorKind::OutOfRange { key, value, range } => CliError::OutOfRange { key, value, range },
+            ErrorKind::KeyChoice { keys, reason } => CliError::KeyChoice { keys, reason },
+            ErrorKind::NoSolution { message } => CliError::NoSolution {
+                message,
+                hint: String::new(),
+            },
+            ErrorKind::Failed => CliError::Failed(Box::new(e)),
+        }
+    }
+}
