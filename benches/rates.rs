@@ -1,5 +1,7 @@
 //! Per-evaluation cost of the transfer rates (issue targets: anisotropic bumpy wall with the
-//! default ξ-rule ≤ 2 µs, isotropic closed form ≤ 0.2 µs, one sieve evaluation ≤ 2 µs).
+//! default ξ-rule ≤ 2 µs, isotropic closed form ≤ 0.2 µs, one sieve evaluation ≤ 2 µs), of
+//! Chapter 6's monosized sieve adapter, and of the sieve geometry's reduced φ-integral.
+//! (These replace the `#[ignore]`d timing tests of `boundary` and `geometry`.)
 
 use boundary::FlowState;
 use boundary::bumpy::BumpyBoundary;
@@ -60,6 +62,7 @@ fn sieve(c: &mut Criterion) {
     let pass = SieveMesh::new(1.4, 1.2).expect("valid mesh");
     let species = [SieveSpecies::new(1.0, 0.9).expect("valid species")];
     let aniso = SieveBoundary::new(pass, &species, anisotropic(), DEFAULT_RULE).expect("valid sieve");
+    assert!(aniso.species()[0].can_pass());
     c.bench_function("sieve/anisotropic/can-pass", |b| {
         b.iter(|| {
             aniso
@@ -69,6 +72,7 @@ fn sieve(c: &mut Criterion) {
     });
     let blocked = SieveMesh::new(1.4, 0.8).expect("valid mesh");
     let aniso_b = SieveBoundary::new(blocked, &species, anisotropic(), DEFAULT_RULE).expect("valid sieve");
+    assert!(!aniso_b.species()[0].can_pass());
     c.bench_function("sieve/anisotropic/cannot-pass", |b| {
         b.iter(|| {
             aniso_b
@@ -86,7 +90,85 @@ fn sieve(c: &mut Criterion) {
     c.bench_function("sieve/isotropic/closed-form", |b| {
         b.iter(|| iso.evaluate(0, black_box(&flow), black_box(1.0)).expect("rates"))
     });
+    let iso_b = SieveBoundary::new(
+        blocked,
+        &species,
+        Vibration::isotropic(1.5).expect("valid"),
+        DEFAULT_RULE,
+    )
+    .expect("valid sieve");
+    c.bench_function("sieve/isotropic/cannot-pass", |b| {
+        b.iter(|| {
+            iso_b
+                .evaluate(0, black_box(&flow), black_box(1.0))
+                .expect("rates")
+        })
+    });
 }
 
-criterion_group!(benches, bumpy, sieve);
+/// Chapter 6's monosized adapter (one species, σ = 1, on a `SieveBoundary`): the cost the
+/// Chapter 6 solver pays per boundary evaluation.
+fn monosized(c: &mut Criterion) {
+    use boundary::sieve::monosized::Monosized;
+    let (r_t, r_tau) = (1.0 / 1.4, 1.0 / 1.2);
+    let aniso = Monosized::new(r_t, r_tau, 0.9, anisotropic(), DEFAULT_RULE).expect("valid assembly");
+    c.bench_function("monosized/anisotropic", |b| {
+        b.iter(|| {
+            aniso
+                .rates(
+                    black_box(0.3),
+                    black_box(0.9),
+                    black_box(0.02),
+                    black_box(0.05),
+                    1.0,
+                )
+                .expect("rates")
+        })
+    });
+    let iso = Vibration::isotropic(1.5).expect("valid");
+    let iso = Monosized::new(r_t, r_tau, 0.9, iso, DEFAULT_RULE).expect("valid assembly");
+    c.bench_function("monosized/isotropic", |b| {
+        b.iter(|| {
+            iso.rates(
+                black_box(0.3),
+                black_box(0.9),
+                black_box(0.02),
+                black_box(0.05),
+                1.0,
+            )
+            .expect("rates")
+        })
+    });
+}
+
+/// The reduced φ-integral of the sieve geometry with the default rule (GL16): through the
+/// generic closure, and through a prepared [`geometry::sieve::PhiRule`] (cos/sin precomputed).
+fn phi_integral(c: &mut Criterion) {
+    use geometry::quad::{GaussLegendre, Quadrature};
+    use geometry::sieve::Fibre;
+    let sp = SieveMesh::new(1.2, 0.9)
+        .expect("valid mesh")
+        .species(1.0)
+        .expect("valid species");
+    let q = Quadrature::default();
+    c.bench_function("geometry/phi-integral/closure", |b| {
+        b.iter(|| {
+            let r = black_box(0.5);
+            sp.phi_integral(Fibre::T, &q, |p| (1.0 + r * p.cos().powi(2)).powf(1.5))
+                .expect("integral")
+        })
+    });
+    let rule = sp.phi_rule(Fibre::T, &GaussLegendre::new(16).expect("valid order"));
+    c.bench_function("geometry/phi-integral/prepared", |b| {
+        b.iter(|| {
+            let r = black_box(0.5);
+            rule.integrate(|nd| {
+                let x = 1.0 + r * nd.cos * nd.cos;
+                x * x.sqrt()
+            })
+        })
+    });
+}
+
+criterion_group!(benches, bumpy, sieve, monosized, phi_integral);
 criterion_main!(benches);

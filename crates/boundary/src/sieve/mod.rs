@@ -1,6 +1,6 @@
 //! Transfer rates at a vibrating sieve, per species, Chapter 5 (§5.4–§5.6), with the
-//! corrections recorded in `docs/parts/sieve.md`; monosized dimensionless forms of Chapter 6
-//! in [`monosized`].
+//! corrections recorded in `docs/parts/sieve.md`; Chapter 6's monosized dimensionless forms
+//! are an adapter over [`SieveBoundary`] in [`monosized`].
 //!
 //! # Model
 //!
@@ -39,19 +39,22 @@
 //!
 //! The m are closed forms ([`SpeciesMesh::weighted_moment`]); the J need quadrature unless
 //! B_NN = B_pp (R = 0: isotropic or no vibration), when `J_{qr} = √(T + B_NN) m_{qr}`.
+//!
+//! [`SpeciesMesh::prefactor`]: geometry::sieve::SpeciesMesh::prefactor
+//! [`SpeciesMesh::weighted_moment`]: geometry::sieve::SpeciesMesh::weighted_moment
 
 pub mod monosized;
 
 use crate::model::{ModelDescription, Term};
 use crate::{BoundaryError, FlowState, Vibration};
 use geometry::quad::{GaussLegendre, Quadrature, Rule};
-use geometry::sieve::{Fibre, SieveMesh, SpeciesMesh};
+use geometry::sieve::{Fibre, SieveMesh};
 use std::f64::consts::{FRAC_2_SQRT_PI, PI, SQRT_2};
 
 /// √(2/π).
-pub(crate) const SQRT_2_OVER_PI: f64 = FRAC_2_SQRT_PI / SQRT_2;
+const SQRT_2_OVER_PI: f64 = FRAC_2_SQRT_PI / SQRT_2;
 /// 1/√(2π).
-pub(crate) const INV_SQRT_2PI: f64 = FRAC_2_SQRT_PI / (2.0 * SQRT_2);
+const INV_SQRT_2PI: f64 = FRAC_2_SQRT_PI / (2.0 * SQRT_2);
 
 /// Largest admissible species diameter ratio to the reference diameter (and 1/smallest).
 pub const SIGMA_LIMIT: f64 = 1e6;
@@ -85,16 +88,6 @@ impl SieveSpecies {
             });
         }
         Ok(Self { sigma, restitution })
-    }
-
-    /// σ_i.
-    pub fn sigma(&self) -> f64 {
-        self.sigma
-    }
-
-    /// e_i.
-    pub fn restitution(&self) -> f64 {
-        self.restitution
     }
 }
 
@@ -131,7 +124,7 @@ struct FamilyData {
     p: usize,
     phi_max: f64,
     r: f64,
-    /// p_a, [`SpeciesMesh::prefactor`].
+    /// p_a, `SpeciesMesh::prefactor`.
     pre: f64,
     m: Moments,
     /// Gauss–Legendre nodes on [0, φ_max]: cos², and weights × p_a × (1 − r_a sin φ) × c^q s^r.
@@ -148,7 +141,6 @@ struct FamilyData {
 #[derive(Debug, Clone, PartialEq)]
 pub struct SpeciesOnSieve {
     species: SieveSpecies,
-    mesh: SpeciesMesh,
     open: f64,
     families: [FamilyData; 2],
 }
@@ -249,20 +241,9 @@ impl SpeciesOnSieve {
         };
         Ok(Self {
             species,
-            mesh: sm,
             open,
             families: [fam(Fibre::T)?, fam(Fibre::Tau)?],
         })
-    }
-
-    /// The species.
-    pub fn species(&self) -> SieveSpecies {
-        self.species
-    }
-
-    /// The mesh as this species sees it.
-    pub fn mesh(&self) -> &SpeciesMesh {
-        &self.mesh
     }
 
     /// Whether the species passes through the holes (σ_i < S_t and σ_i < S_τ), §5.4.
@@ -271,38 +252,18 @@ impl SpeciesOnSieve {
     }
 }
 
-/// ṁ_i, eq. (5.20) corrected ((1 − r_t)(1 − r_τ)): `ρ f σ_N/√(2π) [√π Φ erfc(−Φ) + e^{−Φ²}]`,
-/// σ_N² = T + B_NN, Φ = v_N/(√2 σ_N) (5.21); `open` = (1 − r_t)(1 − r_τ).
-pub fn mass_flux(nu: f64, temperature: f64, b_nn: f64, v_n: f64, open: f64) -> f64 {
-    let sn = (temperature + b_nn).sqrt();
-    let phi = v_n / (SQRT_2 * sn);
-    nu * open * sn * INV_SQRT_2PI * (PI.sqrt() * phi * libm::erfc(-phi) + (-phi * phi).exp())
-}
-
-/// The N-component of M̃_i^T, eq. (5.27): `−ρ f (T/2) erfc(−Φ)` (t and τ components vanish).
-pub fn momentum_transport_normal(nu: f64, temperature: f64, b_nn: f64, v_n: f64, open: f64) -> f64 {
-    let sn = (temperature + b_nn).sqrt();
-    let phi = v_n / (SQRT_2 * sn);
-    -0.5 * nu * open * temperature * libm::erfc(-phi)
-}
-
-/// Ẽ_i^T, eq. (5.44) corrected:
-/// `ρ f T σ_N/(2√(2π)) [3√π Φ erfc(−Φ) + e^{−Φ²}(3 + T/σ_N²)]` (printed: 3/2 and
-/// 1 + (2T + B_NN)/(T + B_NN)).
-pub fn energy_transport(nu: f64, temperature: f64, b_nn: f64, v_n: f64, open: f64) -> f64 {
-    let s2 = temperature + b_nn;
-    let sn = s2.sqrt();
-    let phi = v_n / (SQRT_2 * sn);
-    0.5 * nu
-        * open
-        * temperature
-        * sn
-        * INV_SQRT_2PI
-        * (3.0 * PI.sqrt() * phi * libm::erfc(-phi) + (-phi * phi).exp() * (3.0 + temperature / s2))
-}
-
-/// (ṁ, M̃^T_N, Ẽ^T) of eqs. (5.20), (5.27), (5.44) (corrected) with one erfc and one exp.
-pub fn transport_rates(nu: f64, temperature: f64, b_nn: f64, v_n: f64, open: f64) -> (f64, f64, f64) {
+/// The transport rates of a species that passes, the one implementation of eqs. (5.20), (5.27)
+/// and (5.44) (corrected), with one erfc and one exp. `open` = (1 − r_t)(1 − r_τ), the open-area
+/// fraction ((5.20), (6.11), (6.14) print (1 − r_t)(1 − r_t)); σ_N² = T + B_NN,
+/// Φ = v_N/(√2 σ_N) (5.21). Returns (ṁ, M̃^T_N, Ẽ^T):
+///
+/// * ṁ = ρ f σ_N/√(2π) [√π Φ erfc(−Φ) + e^{−Φ²}], eq. (5.20);
+/// * M̃^T_N = −ρ f (T/2) erfc(−Φ), eq. (5.27) (as printed; the t and τ components vanish);
+/// * Ẽ^T = ρ f T σ_N/(2√(2π)) [3√π Φ erfc(−Φ) + e^{−Φ²}(3 + T/σ_N²)], eq. (5.44) corrected
+///   (printed: 3/2 and 1 + (2T + B_NN)/(T + B_NN)).
+///
+/// Inputs are validated by the caller ([`SieveBoundary::evaluate`]).
+fn transport_rates(nu: f64, temperature: f64, b_nn: f64, v_n: f64, open: f64) -> (f64, f64, f64) {
     let s2 = temperature + b_nn;
     let sn = s2.sqrt();
     let phi = v_n / (SQRT_2 * sn);
@@ -491,16 +452,6 @@ impl SieveBoundary {
     /// The species, in the order given.
     pub fn species(&self) -> &[SpeciesOnSieve] {
         &self.species
-    }
-
-    /// The mesh.
-    pub fn mesh(&self) -> SieveMesh {
-        self.mesh
-    }
-
-    /// The vibration.
-    pub fn vibration(&self) -> Vibration {
-        self.vibration
     }
 
     /// All rates of species `index` in `flow` (ν_i, T/m_i, slip v_i at x + σ_iN/2, ∇u) with

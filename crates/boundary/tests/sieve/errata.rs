@@ -3,8 +3,9 @@
 //! show that they fail; numbers are recorded in docs/parts/sieve.md (run with --nocapture).
 
 use boundary::reference::sieve::{accessible_length, collisional, open_area_fraction, transport};
+use boundary::sieve::{DEFAULT_RULE, SieveBoundary, SieveSpecies};
 use boundary::{FlowState, Vibration};
-use geometry::sieve::Fibre;
+use geometry::sieve::{Fibre, SieveMesh};
 use std::f64::consts::PI;
 
 /// Reference tolerance (1e-10 relative integrations) × 100.
@@ -34,12 +35,19 @@ fn eq_5_20_open_area() {
 }
 
 /// (5.44): printed {3/2 √πΦ erfc(−Φ) + e^{−Φ²}(1 + (2T + B)/(T + B))}; corrected
-/// {3√πΦ erfc(−Φ) + e^{−Φ²}(3 + T/(T + B))}. At rest without vibration the printed form is
+/// {3√πΦ erfc(−Φ) + e^{−Φ²}(3 + T/(T + B))} (`SieveBoundary`'s Ẽ^T). At rest without vibration the printed form is
 /// 3/4 of the integral (effusion carries 2T per unit mass).
 #[test]
 fn eq_5_44_energy_transport() {
     let b_nn = 0.7;
     let vib = Vibration::from_matrix([[0.2, 0.0, 0.0], [0.0, b_nn, 0.0], [0.0, 0.0, 0.4]]).unwrap();
+    let sieve = SieveBoundary::new(
+        SieveMesh::new(1.7, 1.25).unwrap(),
+        &[SieveSpecies::new(1.0, 0.8).unwrap()],
+        vib,
+        DEFAULT_RULE,
+    )
+    .unwrap();
     for v_n in [0.0, 0.3, -0.5] {
         let t = 0.8;
         let flow = FlowState {
@@ -54,7 +62,8 @@ fn eq_5_44_energy_transport() {
         let e = libm::erfc(-phi);
         let printed =
             pre * (1.5 * PI.sqrt() * phi * e + (-phi * phi).exp() * (1.0 + (2.0 * t + b_nn) / (t + b_nn)));
-        let corrected = pre * (3.0 * PI.sqrt() * phi * e + (-phi * phi).exp() * (3.0 + t / (t + b_nn)));
+        // The corrected form is the library's (one implementation, `boundary::sieve`).
+        let corrected = sieve.evaluate(0, &flow, 1.0).unwrap().energy_transport;
         println!(
             "(5.44) v_N = {v_n}: reference {:.10e}, corrected {corrected:.10e}, printed {printed:.10e} (ratio {:.4})",
             rf.energy_transport,
@@ -277,10 +286,9 @@ fn eq_5_50_5_51() {
 /// v is halved), while the corrected forms are second order.
 #[test]
 fn f_d_slip_terms() {
-    use boundary::sieve::{DEFAULT_RULE, SieveBoundary, SieveSpecies};
     let vib = Vibration::from_matrix([[0.5, 0.0, 0.0], [0.0, 2.0, 0.0], [0.0, 0.0, 0.8]]).unwrap();
     let sb = SieveBoundary::new(
-        geometry::sieve::SieveMesh::new(1.7, 1.25).unwrap(),
+        SieveMesh::new(1.7, 1.25).unwrap(),
         &[SieveSpecies::new(1.0, 0.8).unwrap()],
         vib,
         DEFAULT_RULE,

@@ -4,4 +4,3 @@ mod agreement;
 mod errata;
 mod monosized;
 mod props;
-mod timing;

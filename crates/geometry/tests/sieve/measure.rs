@@ -230,36 +230,3 @@ fn reduced_integral_matches_monte_carlo_heavy() {
         }
     }
 }
-
-/// Cost of one reduced φ-integral with the default rule (printed, not asserted: timing
-/// depends on the machine; the budget is ≤ 2 µs per whole anisotropic boundary evaluation).
-#[test]
-#[ignore = "timing, run by cargo xtask verify"]
-fn phi_integral_cost() {
-    let sp = SieveMesh::new(1.2, 0.9).unwrap().species(1.0).unwrap();
-    let q = Quadrature::default();
-    let n = 1_000_000;
-    let t0 = std::time::Instant::now();
-    let mut acc = 0.0;
-    for i in 0..n {
-        let r = 0.5 + 1e-7 * i as f64;
-        acc += sp
-            .phi_integral(Fibre::T, &q, |p| (1.0 + r * p.cos().powi(2)).powf(1.5))
-            .unwrap();
-    }
-    let ns = t0.elapsed().as_nanos() as f64 / n as f64;
-    println!("phi_integral (GL16, (1+R cos²)^1.5): {ns:.1} ns per call (checksum {acc:.6})");
-    let rule = sp.phi_rule(Fibre::T, &geometry::quad::GaussLegendre::new(16).unwrap());
-    let t0 = std::time::Instant::now();
-    let mut acc2 = 0.0;
-    for i in 0..n {
-        let r = 0.5 + 1e-7 * i as f64;
-        acc2 += rule.integrate(|nd| {
-            let x = 1.0 + r * nd.cos * nd.cos;
-            x * x.sqrt()
-        });
-    }
-    let ns2 = t0.elapsed().as_nanos() as f64 / n as f64;
-    println!("PhiRule::integrate (GL16, prepared, x·√x): {ns2:.1} ns per call (checksum {acc2:.6})");
-    assert!(((acc - acc2) / acc).abs() < 1e-12);
-}

@@ -6,7 +6,6 @@ mod derivatives;
 mod errors;
 mod logit;
 mod odes;
-mod perf;
 mod props;
 mod relations;
 mod stress;
