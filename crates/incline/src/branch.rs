@@ -5,7 +5,7 @@
 //! r(w_top, m_t) = H − w'_(4.22)/w at the depth where the hold-up (4.23) reaches m_t, with the
 //! slip from (4.20) ([`Model::residual_for_holdup`]). Its zero set is one curve in the
 //! (ln w_top, m_t) plane: the curve m_t(w_top) of Fig. 4.8. [`trace_holdup_branch`] follows it
-//! by `solve::continuation::follow` in both directions from one flow until it leaves the box
+//! by `solve::continuation::follow_both_ways` from one flow until it leaves the box
 //! of free-surface temperatures, through the folds where dm_t/dw_top = 0 (refined to the
 //! corrector tolerance), and [`HoldupBranch::flows_at`] returns every steady flow at a hold-up
 //! as the intersections of the traced branch with m = m_t, each refined by Brent on w_top at
@@ -16,17 +16,28 @@
 //! At a fixed free-surface temperature the bases of the prescribed-w_top procedure (§4.5) are
 //! the zeros of the same residual in (ln m, φ), m the hold-up at the base: r(m, φ) with the
 //! scene rebuilt at each φ. [`follow_phi_branch`] follows them; [`existence_edge`] follows
-//! them toward smaller φ to the first fold. In our model the lower existence edge of the cold
-//! flows (Figs 4.6, 4.7) is such a fold: the dense base and a base inside the free-surface
-//! layer (ν_top = 10⁻⁶) approach and annihilate. The upper edge φ_max is not a fold: the base
-//! of the cold flow moves to infinite depth (its residual tends to zero from one side along a
-//! dilute tail) as φ → φ_max, so it is an asymptote of the branch (docs/parts/continuation.md).
+//! them toward smaller φ to the first fold (`solve::continuation::follow_to_first_fold`). In
+//! our model the lower existence edge of the cold flows (Figs 4.6, 4.7) is such a fold: the
+//! dense base and a base inside the free-surface layer (ν_top = 10⁻⁶) approach and annihilate.
+//! The upper edge φ_max is not a fold: the base of the cold flow moves to infinite depth (its
+//! residual tends to zero from one side along a dilute tail) as φ → φ_max, so it is an
+//! asymptote of the branch (docs/parts/continuation.md).
+//!
+//! # What lives here and what in `solve::continuation`
+//! The generic machinery is `solve`'s: the cached residual (`Probe`), the two-way trace, the
+//! chunked trace to the first fold, [`FoldKind`] and the noise-fold filter, and the end type
+//! ([`BranchEnd`] is `solve::continuation::BranchEnd<InclineError>`). This module keeps the
+//! physics: the residuals in (ln w_top, m_t) and (ln m, φ), their settings, the map back to
+//! physical coordinates (w_top = eˣ, m = eˣ), and [`BranchError`], which names the physical
+//! quantities of a failure.
 
-use std::collections::HashMap;
 use std::convert::Infallible;
 
 use solve::SolveError;
-use solve::continuation::{Branch, ContinuationConfig, StopReason, follow};
+use solve::continuation::{
+    Branch, ContinuationConfig, Probe, drop_noise_folds, fold_kind, follow, follow_both_ways,
+    follow_to_first_fold,
+};
 use solve::root::{RootConfig, find_root};
 
 use crate::scene::Target;
@@ -164,215 +175,101 @@ impl From<SolveError<Infallible>> for BranchError {
     }
 }
 
-/// Whether the parameter has a minimum or a maximum along the branch at a fold.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum FoldKind {
-    /// Local minimum of the parameter (the branch turns back toward larger values).
-    Minimum,
-    /// Local maximum.
-    Maximum,
-}
+/// Whether the parameter (m_t or φ) has a minimum or a maximum along the branch at a fold.
+pub use solve::continuation::FoldKind;
 
 /// How one end of a traced branch ended, in physical coordinates (x: w_top or the hold-up m;
-/// p: m_t or φ in degrees).
-#[derive(Debug, Clone, PartialEq)]
-pub enum BranchEnd {
-    /// The branch left the box at (x, p) (the point is outside and not kept).
-    LeftBox {
-        /// Unknown.
-        x: f64,
-        /// Parameter.
-        p: f64,
-    },
-    /// The corrector failed at the smallest step from the predicted point (x, p).
-    CorrectorFailed {
-        /// Unknown.
-        x: f64,
-        /// Parameter.
-        p: f64,
-        /// Iterations of the last attempt.
-        iterations: usize,
-        /// Its last residual.
-        residual: f64,
-    },
-    /// The residual failed near (x, p).
-    ResidualFailed {
-        /// Unknown.
-        x: f64,
-        /// Parameter.
-        p: f64,
-        /// The last model error met (None: a non-finite residual).
-        error: Option<InclineError>,
-    },
-    /// The point budget ran out.
-    MaxPoints,
-    /// The branch returned to its start.
-    Closed,
-    /// Tracing stopped after the first fold, as asked ([`PhiBranchConfig::stop_at_first_fold`]).
-    FoldReached,
-}
+/// p: m_t or φ in degrees), carrying the model error of a failed residual: the generic
+/// [`solve::continuation::BranchEnd`] mapped from the continuation coordinates (ln w_top or
+/// ln m). `FoldReached` ends a branch stopped at its first fold
+/// ([`PhiBranchConfig::stop_at_first_fold`]).
+pub type BranchEnd = solve::continuation::BranchEnd<InclineError>;
 
-impl BranchEnd {
-    /// The typed error of an end that is not a wanted one.
-    fn into_error(
-        self,
-        names: (&'static str, &'static str),
-        points: usize,
-        wanted: &'static str,
-    ) -> BranchError {
-        let (x_name, p_name) = names;
-        match self {
-            BranchEnd::LeftBox { x, p } => BranchError::LeftRange {
-                x_name,
-                x,
-                p_name,
-                p,
-                wanted,
-            },
-            BranchEnd::CorrectorFailed {
-                x,
-                p,
-                iterations,
-                residual,
-            } => BranchError::CorrectorFailed {
-                x_name,
-                x,
-                p_name,
-                p,
-                iterations,
-                residual,
-            },
-            BranchEnd::ResidualFailed { x, p, error } => BranchError::ResidualFailed {
-                x_name,
-                x,
-                p_name,
-                p,
-                source: error,
-            },
-            BranchEnd::MaxPoints | BranchEnd::FoldReached => BranchError::MaxPoints { points, wanted },
-            BranchEnd::Closed => BranchError::Closed { wanted },
-        }
+/// The typed error of an end that is not a wanted one, naming the physical quantities.
+fn end_error(
+    end: BranchEnd,
+    names: (&'static str, &'static str),
+    points: usize,
+    wanted: &'static str,
+) -> BranchError {
+    let (x_name, p_name) = names;
+    match end {
+        BranchEnd::LeftBox { x, p } => BranchError::LeftRange {
+            x_name,
+            x,
+            p_name,
+            p,
+            wanted,
+        },
+        BranchEnd::CorrectorFailed {
+            x,
+            p,
+            iterations,
+            residual,
+        } => BranchError::CorrectorFailed {
+            x_name,
+            x,
+            p_name,
+            p,
+            iterations,
+            residual,
+        },
+        BranchEnd::ResidualFailed { x, p, error } => BranchError::ResidualFailed {
+            x_name,
+            x,
+            p_name,
+            p,
+            source: error,
+        },
+        BranchEnd::MaxPoints | BranchEnd::FoldReached => BranchError::MaxPoints { points, wanted },
+        BranchEnd::Closed => BranchError::Closed { wanted },
     }
 }
 
-/// The residual in continuation coordinates, caching every value it computes (branch points
-/// then carry their residual without another shot) and the last model error.
-struct Probe<F> {
-    f: F,
-    cache: HashMap<(u64, u64), f64>,
-    last_error: Option<InclineError>,
-}
-
-impl<F: FnMut(f64, f64) -> Result<f64, InclineError>> Probe<F> {
-    fn new(f: F) -> Self {
-        Probe {
-            f,
-            cache: HashMap::new(),
-            last_error: None,
-        }
-    }
-
-    fn eval(&mut self, x: f64, p: f64) -> Result<f64, InclineError> {
-        match (self.f)(x, p) {
-            Ok(v) => {
-                self.cache.insert((x.to_bits(), p.to_bits()), v);
-                Ok(v)
-            }
-            Err(e) => {
-                self.last_error = Some(e.clone());
-                Err(e)
-            }
-        }
-    }
-
-    /// The cached residual at a point, else a fresh evaluation (NaN if it fails).
-    fn value(&mut self, x: f64, p: f64) -> f64 {
-        match self.cache.get(&(x.to_bits(), p.to_bits())) {
-            Some(v) => *v,
-            None => self.eval(x, p).unwrap_or(f64::NAN),
-        }
-    }
-
-    /// `follow` on this residual, its errors typed.
-    fn follow(
-        &mut self,
-        start: (f64, f64),
-        cfg: &ContinuationConfig,
-        names: (&'static str, &'static str),
-        to_phys: fn(f64, f64) -> (f64, f64),
-    ) -> Result<Branch, BranchError> {
-        follow(|x, p| self.eval(x, p), start, cfg).map_err(|e| {
-            let (x, p) = to_phys(start.0, start.1);
-            match e {
-                SolveError::System(inner) => BranchError::Model(inner),
-                SolveError::InvalidConfig { name, value, range } => {
-                    BranchError::OutOfRange { name, value, range }
-                }
-                SolveError::NotConverged { iterations, residual } => BranchError::StartNotOnBranch {
-                    x_name: names.0,
-                    x,
-                    p_name: names.1,
-                    p,
-                    iterations,
-                    residual,
-                },
-                _ => BranchError::StartNotOnBranch {
-                    x_name: names.0,
-                    x,
-                    p_name: names.1,
-                    p,
-                    iterations: 0,
-                    residual: f64::NAN,
-                },
-            }
-        })
-    }
-
-    fn end(&mut self, stop: StopReason, to_phys: fn(f64, f64) -> (f64, f64)) -> BranchEnd {
-        match stop {
-            StopReason::MaxPoints => BranchEnd::MaxPoints,
-            StopReason::Closed => BranchEnd::Closed,
-            StopReason::LeftBox { x, p } => {
-                let (x, p) = to_phys(x, p);
-                BranchEnd::LeftBox { x, p }
-            }
-            StopReason::CorrectorFailed {
-                x,
-                p,
-                iterations,
-                residual,
-            } => {
-                let (x, p) = to_phys(x, p);
-                BranchEnd::CorrectorFailed {
-                    x,
-                    p,
-                    iterations,
-                    residual,
-                }
-            }
-            StopReason::SystemFailed { x, p } => {
-                let (x, p) = to_phys(x, p);
-                BranchEnd::ResidualFailed {
-                    x,
-                    p,
-                    error: self.last_error.take(),
-                }
-            }
-        }
+/// The typed error of a continuation that could not start at `start` (physical coordinates).
+fn start_error(
+    e: SolveError<InclineError>,
+    start: (f64, f64),
+    names: (&'static str, &'static str),
+) -> BranchError {
+    let (x, p) = start;
+    let (x_name, p_name) = names;
+    match e {
+        SolveError::System(inner) => BranchError::Model(inner),
+        SolveError::InvalidConfig { name, value, range } => BranchError::OutOfRange { name, value, range },
+        SolveError::NotConverged { iterations, residual } => BranchError::StartNotOnBranch {
+            x_name,
+            x,
+            p_name,
+            p,
+            iterations,
+            residual,
+        },
+        _ => BranchError::StartNotOnBranch {
+            x_name,
+            x,
+            p_name,
+            p,
+            iterations: 0,
+            residual: f64::NAN,
+        },
     }
 }
 
-/// The kind of the fold at (x, p) from the branch point nearest to it with a different p.
-fn fold_kind(points: &[(f64, f64)], fold: (f64, f64)) -> FoldKind {
-    let nearest = points.iter().filter(|q| q.1 != fold.1).min_by(|a, b| {
-        let da = (a.0 - fold.0).hypot(a.1 - fold.1);
-        let db = (b.0 - fold.0).hypot(b.1 - fold.1);
-        da.total_cmp(&db)
-    });
-    match nearest {
-        Some(q) if q.1 > fold.1 => FoldKind::Minimum,
-        _ => FoldKind::Maximum,
-    }
+/// The residual at a branch point from the probe's cache (every branch point was evaluated
+/// by the corrector, so this is a lookup; NaN only if it somehow was not and now fails).
+fn point_residual<F: FnMut(f64, f64) -> Result<f64, InclineError>>(
+    probe: &mut Probe<F, InclineError>,
+    x: f64,
+    p: f64,
+) -> f64 {
+    probe.eval(x, p).unwrap_or(f64::NAN)
+}
+
+/// The kind of a fold from the branch points around it; a fold always lies between points
+/// of different parameter, so the fallback (the old rule's) is never taken in practice.
+fn kind_of(points: &[(f64, f64)], fold: (f64, f64)) -> FoldKind {
+    fold_kind(points, fold).unwrap_or(FoldKind::Maximum)
 }
 
 /// A point of the branch of steady flows in (w_top, m_t).
@@ -501,37 +398,6 @@ impl HoldupBranchConfig {
     }
 }
 
-/// Drops folds whose excursion in p to a neighbouring fold or end (`ends`, the p of the
-/// first and last point) is at most `tol·max(1, |p|)`: pairs of neighbouring folds together,
-/// a fold next to an end alone, smallest excursion first.
-fn drop_noise_folds(folds: &mut Vec<(f64, f64)>, ends: (f64, f64), tol: f64) {
-    while !folds.is_empty() {
-        let n = folds.len();
-        // The p of [end, folds…, end]; gap k lies between entries k and k + 1 and touches a fold.
-        let p_at = |k: usize| match k {
-            0 => ends.0,
-            k if k == n + 1 => ends.1,
-            k => folds[k - 1].1,
-        };
-        let Some((k, gap)) = (0..=n)
-            .map(|k| (k, (p_at(k + 1) - p_at(k)).abs()))
-            .min_by(|a, b| a.1.total_cmp(&b.1))
-        else {
-            return;
-        };
-        if gap > tol * p_at(k).abs().max(1.0) {
-            return;
-        }
-        if k == 0 {
-            folds.remove(0);
-        } else if k == n {
-            folds.remove(n - 1);
-        } else {
-            folds.drain(k - 1..=k);
-        }
-    }
-}
-
 /// The branch of steady flows of one scene in (w_top, m_t).
 #[derive(Debug, Clone, PartialEq)]
 pub struct HoldupBranch {
@@ -628,68 +494,45 @@ pub fn follow_holdup_branch(
     let mut c = cfg.continuation;
     c.x_range = (cfg.w_range.0.ln(), cfg.w_range.1.ln());
     c.p_range = cfg.m_range;
+    // Backward (toward smaller m_t first) then forward, whatever the configured direction.
+    c.direction = 1.0;
     let z0 = (start.0.ln(), start.1);
     let mut probe = Probe::new(holdup_residual(model));
-    let (mut pts, mut folds, mut ends) = both_ways(&mut probe, z0, c, HOLDUP_NAMES, holdup_phys)?;
+    let mut b = follow_both_ways(|x, p| probe.eval(x, p), z0, &c)
+        .map_err(|e| start_error(e, holdup_phys(z0.0, z0.1), HOLDUP_NAMES))?;
     // Orient the branch toward increasing w_top.
-    if pts.len() >= 2 && pts[0].0 > pts[pts.len() - 1].0 {
-        pts.reverse();
-        folds.reverse();
-        ends.reverse();
+    if b.points.len() >= 2 && b.points[0].0 > b.points[b.points.len() - 1].0 {
+        b.reverse();
     }
-    if let (Some(first), Some(last)) = (pts.first(), pts.last()) {
-        drop_noise_folds(&mut folds, (first.1, last.1), cfg.fold_tol);
+    if let (Some(first), Some(last)) = (b.points.first(), b.points.last()) {
+        drop_noise_folds(&mut b.folds, (first.1, last.1), cfg.fold_tol)?;
     }
-    let points = pts
+    let points = b
+        .points
         .iter()
         .map(|&(x, p)| BranchPoint {
             w_top: x.exp(),
             m_t: p,
-            residual: probe.value(x, p),
+            residual: point_residual(&mut probe, x, p),
         })
         .collect();
-    let folds = folds
+    let folds = b
+        .folds
         .iter()
         .map(|&f| Fold {
             w_top: f.0.exp(),
             m_t: f.1,
-            kind: fold_kind(&pts, f),
+            kind: kind_of(&b.points, f),
         })
         .collect();
+    let [back, fwd] = b.ends;
     Ok(HoldupBranch {
         points,
         folds,
-        ends,
-        evaluations: probe.cache.len(),
+        ends: [back.map_coords(holdup_phys), fwd.map_coords(holdup_phys)],
+        evaluations: probe.len(),
         config: *cfg,
     })
-}
-
-/// Folds (x, p) and points of a branch followed both ways from z0, joined at the start.
-type Joined = (Vec<(f64, f64)>, Vec<(f64, f64)>, [BranchEnd; 2]);
-
-fn both_ways<F: FnMut(f64, f64) -> Result<f64, InclineError>>(
-    probe: &mut Probe<F>,
-    z0: (f64, f64),
-    mut c: ContinuationConfig,
-    names: (&'static str, &'static str),
-    to_phys: fn(f64, f64) -> (f64, f64),
-) -> Result<Joined, BranchError> {
-    c.direction = -1.0;
-    let back = probe.follow(z0, &c, names, to_phys)?;
-    let back_end = probe.end(back.stop, to_phys);
-    let mut points: Vec<(f64, f64)> = back.points.iter().rev().copied().collect();
-    let mut folds: Vec<(f64, f64)> = back.folds.iter().rev().copied().collect();
-    let fwd_end = if back.stop == StopReason::Closed {
-        BranchEnd::Closed
-    } else {
-        c.direction = 1.0;
-        let fwd = probe.follow(z0, &c, names, to_phys)?;
-        points.extend(fwd.points.iter().skip(1));
-        folds.extend(fwd.folds.iter());
-        probe.end(fwd.stop, to_phys)
-    };
-    Ok((points, folds, [back_end, fwd_end]))
 }
 
 impl HoldupBranch {
@@ -702,7 +545,8 @@ impl HoldupBranch {
     pub fn complete(&self) -> Result<(), BranchError> {
         for end in &self.ends {
             if !matches!(end, BranchEnd::LeftBox { .. }) {
-                return Err(end.clone().into_error(
+                return Err(end_error(
+                    end.clone(),
                     HOLDUP_NAMES,
                     self.points.len(),
                     "leaving the w_top range at both ends",
@@ -958,56 +802,38 @@ pub fn follow_phi_branch(
     let mut c = cfg.continuation;
     c.x_range = (cfg.m_range.0.ln(), cfg.m_range.1.ln());
     c.p_range = cfg.phi_range_deg;
-    let budget = c.max_points;
-    if cfg.stop_at_first_fold {
-        c.max_points = cfg.chunk_points.min(budget);
-    }
-    let mut z = (start.0.ln(), start.1);
-    let mut pts: Vec<(f64, f64)> = Vec::new();
-    let mut folds: Vec<(f64, f64)> = Vec::new();
-    let end = loop {
-        let b = probe.follow(z, &c, PHI_NAMES, phi_phys)?;
-        let skip = usize::from(!pts.is_empty());
-        pts.extend(b.points.iter().skip(skip));
-        folds.extend(b.folds.iter());
-        if cfg.stop_at_first_fold && !folds.is_empty() {
-            break BranchEnd::FoldReached;
-        }
-        if b.stop != StopReason::MaxPoints || !cfg.stop_at_first_fold || pts.len() >= budget {
-            break probe.end(b.stop, phi_phys);
-        }
-        // Continue from the last point in the direction of travel in φ.
-        let n = b.points.len();
-        if n >= 2 {
-            let dp = b.points[n - 1].1 - b.points[n - 2].1;
-            if dp != 0.0 {
-                c.direction = dp.signum();
-            }
-        }
-        z = b.points[n - 1];
+    let z0 = (start.0.ln(), start.1);
+    let r = |x, p| probe.eval(x, p);
+    let traced: Result<Branch<InclineError>, _> = if cfg.stop_at_first_fold {
+        follow_to_first_fold(r, z0, &c, cfg.chunk_points)
+    } else {
+        follow(r, z0, &c)
     };
-    let points = pts
+    let b = traced.map_err(|e| start_error(e, phi_phys(z0.0, z0.1), PHI_NAMES))?;
+    let points = b
+        .points
         .iter()
         .map(|&(x, p)| PhiPoint {
             m: x.exp(),
             phi_deg: p,
-            residual: probe.value(x, p),
+            residual: point_residual(&mut probe, x, p),
         })
         .collect();
-    let folds = folds
+    let folds = b
+        .folds
         .iter()
         .map(|&f| PhiFold {
             phi_deg: f.1,
             m: f.0.exp(),
-            kind: fold_kind(&pts, f),
+            kind: kind_of(&b.points, f),
         })
         .collect();
     Ok(PhiBranch {
         w_top,
         points,
         folds,
-        end,
-        evaluations: probe.cache.len(),
+        end: b.end.map_coords(phi_phys),
+        evaluations: probe.len(),
     })
 }
 
@@ -1034,9 +860,11 @@ pub fn existence_edge(
     let b = follow_phi_branch(scene, w_top, start, &cfg)?;
     match b.folds.first() {
         Some(f) => Ok((*f, b)),
-        None => Err(b
-            .end
-            .clone()
-            .into_error(PHI_NAMES, b.points.len(), "a fold in phi")),
+        None => Err(end_error(
+            b.end.clone(),
+            PHI_NAMES,
+            b.points.len(),
+            "a fold in phi",
+        )),
     }
 }

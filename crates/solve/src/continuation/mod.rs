@@ -9,11 +9,33 @@
 //! between consecutive points and refined by Brent's method on ∂r/∂x along the branch.
 //! Gradients are central differences; scale x and p so that unit steps in each are
 //! comparable, since the arclength is Euclidean in (x, p).
+//!
+//! On top of [`follow`], for the applications that trace branches of their residuals:
+//! - [`Probe`]: the residual with a cache of every value it computed (keyed by the bits of
+//!   (x, p)) and the last error it returned, so branch points carry their residual without
+//!   another evaluation;
+//! - [`follow_both_ways`]: the whole branch through a start, followed backward then forward
+//!   and joined at the start ([`TwoWayBranch`], with both [`BranchEnd`]s);
+//! - [`follow_to_first_fold`]: [`follow`] in chunks of a few points, stopped at the first fold;
+//! - [`fold_kind`] ([`FoldKind::Minimum`] / [`FoldKind::Maximum`] of p) and
+//!   [`drop_noise_folds`] (pairs of folds whose excursion in p is within a tolerance).
+//!
+//! Everything here is in continuation coordinates, the (x, p) the residual is called with; a
+//! caller continuing in transformed coordinates (e.g. x = ln w) maps points and folds itself
+//! and ends with [`BranchEnd::map_coords`].
 
 use crate::Preset;
 use crate::error::{SolveError, check};
 use crate::root::{RootConfig, brent};
 use std::convert::Infallible;
+
+mod probe;
+mod trace;
+
+pub use probe::Probe;
+pub use trace::{
+    FoldKind, TwoWayBranch, drop_noise_folds, fold_kind, follow_both_ways, follow_to_first_fold,
+};
 
 /// Settings of [`follow`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -121,19 +143,23 @@ impl Default for ContinuationConfig {
     }
 }
 
-/// Why a branch ended.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum StopReason {
-    /// `max_points` reached.
+/// How a branch ended, in continuation coordinates (the (x, p) the residual is called with).
+/// `E` is the caller's error type, carried in [`BranchEnd::ResidualFailed`]. A caller that
+/// continues in transformed coordinates (e.g. x = ln w) reports the end in its own with
+/// [`BranchEnd::map_coords`].
+#[derive(Debug, Clone, PartialEq)]
+pub enum BranchEnd<E> {
+    /// The point budget (`max_points`) ran out.
     MaxPoints,
-    /// The next point (x, p), on the branch, lies outside the box; it is not in `points`.
+    /// The next point (x, p), on the branch, lies outside the box; it is not in the points.
     LeftBox {
         /// x of the point outside.
         x: f64,
         /// p of the point outside.
         p: f64,
     },
-    /// The corrector failed even at `ds_min` from the predicted point (x, p).
+    /// The corrector failed even at `ds_min` from the predicted point (x, p) (for a restart
+    /// of [`follow_to_first_fold`], from the restart point).
     CorrectorFailed {
         /// x of the predicted point.
         x: f64,
@@ -144,28 +170,66 @@ pub enum StopReason {
         /// Its last residual r.
         residual: f64,
     },
-    /// The residual returned an error (or a non-finite value) near (x, p), even at `ds_min`;
-    /// evaluate r there to see the error.
-    SystemFailed {
+    /// The residual returned an error or a non-finite value (or ∇r vanished) near (x, p),
+    /// even at `ds_min`.
+    ResidualFailed {
         /// x where r failed.
         x: f64,
         /// p where r failed.
         p: f64,
+        /// The caller's error from the last attempt, if r returned one there (`None`: r was
+        /// non-finite, or ∇r vanished).
+        error: Option<E>,
     },
     /// The branch returned to its start: a closed curve, traversed once.
     Closed,
+    /// [`follow_to_first_fold`] stopped after the first fold, as asked.
+    FoldReached,
 }
 
-/// A branch of r(x, p) = 0 traced by [`follow`].
+impl<E> BranchEnd<E> {
+    /// The same end with its point mapped by `map` (continuation → physical coordinates,
+    /// e.g. `|x, p| (x.exp(), p)` for x = ln w); ends without a point are unchanged.
+    pub fn map_coords(self, map: impl Fn(f64, f64) -> (f64, f64)) -> Self {
+        match self {
+            BranchEnd::LeftBox { x, p } => {
+                let (x, p) = map(x, p);
+                BranchEnd::LeftBox { x, p }
+            }
+            BranchEnd::CorrectorFailed {
+                x,
+                p,
+                iterations,
+                residual,
+            } => {
+                let (x, p) = map(x, p);
+                BranchEnd::CorrectorFailed {
+                    x,
+                    p,
+                    iterations,
+                    residual,
+                }
+            }
+            BranchEnd::ResidualFailed { x, p, error } => {
+                let (x, p) = map(x, p);
+                BranchEnd::ResidualFailed { x, p, error }
+            }
+            other => other,
+        }
+    }
+}
+
+/// A branch of r(x, p) = 0 traced by [`follow`] (or [`follow_to_first_fold`]), in
+/// continuation coordinates.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Branch {
+pub struct Branch<E> {
     /// Points (x, p) on the branch in order of travel, the (corrected) start first.
     pub points: Vec<(f64, f64)>,
     /// Folds (x, p) where dp/ds changes sign (turning points in p), refined to the
-    /// corrector's tolerance, in order of travel.
+    /// corrector's tolerance, in order of travel ([`fold_kind`] classifies them).
     pub folds: Vec<(f64, f64)>,
-    /// Why the branch ended.
-    pub stop: StopReason,
+    /// How the branch ended.
+    pub end: BranchEnd<E>,
     /// Evaluations of r.
     pub evaluations: usize,
     /// The settings used.
@@ -183,7 +247,8 @@ struct Walker<'a, E, R> {
     r: R,
     cfg: &'a ContinuationConfig,
     evals: usize,
-    _e: std::marker::PhantomData<E>,
+    /// The caller's error from the last failed evaluation of the current attempt.
+    error: Option<E>,
 }
 
 impl<E, R: FnMut(f64, f64) -> Result<f64, E>> Walker<'_, E, R> {
@@ -194,11 +259,22 @@ impl<E, R: FnMut(f64, f64) -> Result<f64, E>> Walker<'_, E, R> {
         Ok(v.is_finite().then_some(v))
     }
 
+    /// r(x, p), `None` when it fails (its error kept in `self.error`) or is non-finite.
+    fn value(&mut self, x: f64, p: f64) -> Option<f64> {
+        match self.eval(x, p) {
+            Ok(v) => v,
+            Err(e) => {
+                self.error = Some(e);
+                None
+            }
+        }
+    }
+
     /// ∇r by central differences; `None` on any failure.
     fn grad(&mut self, x: f64, p: f64) -> Option<(f64, f64)> {
         let hx = self.cfg.fd_step * x.abs().max(1.0);
         let hp = self.cfg.fd_step * p.abs().max(1.0);
-        let mut v = |x, p| self.eval(x, p).ok().flatten();
+        let mut v = |x, p| self.value(x, p);
         let rx = (v(x + hx, p)? - v(x - hx, p)?) / (2.0 * hx);
         let rp = (v(x, p + hp)? - v(x, p - hp)?) / (2.0 * hp);
         (rx.is_finite() && rp.is_finite() && (rx != 0.0 || rp != 0.0)).then_some((rx, rp))
@@ -210,10 +286,7 @@ impl<E, R: FnMut(f64, f64) -> Result<f64, E>> Walker<'_, E, R> {
         let at = |s: f64| (z0.0 + s * n.0, z0.1 + s * n.1);
         let g = |w: &mut Self, s: f64| -> Result<f64, (f64, f64)> {
             let (x, p) = at(s);
-            match w.eval(x, p) {
-                Ok(Some(v)) => Ok(v),
-                _ => Err((x, p)),
-            }
+            w.value(x, p).ok_or((x, p))
         };
         let (mut s0, mut g0) = match g(self, 0.0) {
             Ok(v) => (0.0, v),
@@ -273,7 +346,8 @@ fn inside(cfg: &ContinuationConfig, x: f64, p: f64) -> bool {
 /// Follow the zero set of r(x, p) = 0 by pseudo-arclength continuation from `start` = (x, p)
 /// on or near it, first in the direction of `cfg.direction` in p, through folds; stop at the
 /// box limits, `max_points`, a return to the start, or when a corrector fails at `ds_min`
-/// (reported in [`Branch::stop`] with the last residual; the points found are kept).
+/// (reported in [`Branch::end`] with the last residual, or the caller's error when r failed;
+/// the points found are kept).
 ///
 /// # Errors
 /// `InvalidConfig` for bad settings or a start outside the box (or non-finite); `System`
@@ -283,7 +357,7 @@ pub fn follow<E, R: FnMut(f64, f64) -> Result<f64, E>>(
     r: R,
     start: (f64, f64),
     cfg: &ContinuationConfig,
-) -> Result<Branch, SolveError<E>> {
+) -> Result<Branch<E>, SolveError<E>> {
     cfg.validate().map_err(SolveError::widen)?;
     check(
         start.0.is_finite() && start.0 >= cfg.x_range.0 && start.0 <= cfg.x_range.1,
@@ -303,7 +377,7 @@ pub fn follow<E, R: FnMut(f64, f64) -> Result<f64, E>>(
         r,
         cfg,
         evals: 0,
-        _e: std::marker::PhantomData,
+        error: None,
     };
     let r0 = match w.eval(start.0, start.1) {
         Err(e) => return Err(SolveError::System(e)),
@@ -329,10 +403,12 @@ pub fn follow<E, R: FnMut(f64, f64) -> Result<f64, E>>(
     let mut ds = cfg.ds;
     // The tangent may turn by at most ~30° per step; sharper turns are retried shorter.
     let cos_max_turn = 30f64.to_radians().cos();
-    let stop = loop {
+    let end = loop {
         if points.len() >= cfg.max_points {
-            break StopReason::MaxPoints;
+            break BranchEnd::MaxPoints;
         }
+        // The error carried by a failed end is the one of the last attempt.
+        w.error = None;
         let z = *points.last().unwrap_or(&start);
         let pred = (z.0 + ds * t.0, z.1 + ds * t.1);
         // Normal line through the prediction; the slope of r along it is |∇r| at z.
@@ -351,7 +427,7 @@ pub fn follow<E, R: FnMut(f64, f64) -> Result<f64, E>>(
                         None
                     } else {
                         if !inside(cfg, x, p) {
-                            break StopReason::LeftBox { x, p };
+                            break BranchEnd::LeftBox { x, p };
                         }
                         if t.1 != 0.0 && tq.1 != 0.0 && (t.1 > 0.0) != (tq.1 > 0.0) {
                             folds.push(refine_fold(&mut w, z, t, grad, ds, (x, p), gq));
@@ -359,7 +435,7 @@ pub fn follow<E, R: FnMut(f64, f64) -> Result<f64, E>>(
                         points.push((x, p));
                         let back = (x - points[0].0).hypot(p - points[0].1);
                         if points.len() > 3 && back < 0.5 * ds && tq.0 * start_t.0 + tq.1 * start_t.1 > 0.0 {
-                            break StopReason::Closed;
+                            break BranchEnd::Closed;
                         }
                         t = tq;
                         grad = gq;
@@ -374,18 +450,26 @@ pub fn follow<E, R: FnMut(f64, f64) -> Result<f64, E>>(
                         continue;
                     }
                 }
-                None => Some(StopReason::SystemFailed { x, p }),
+                None => Some(BranchEnd::ResidualFailed {
+                    x,
+                    p,
+                    error: w.error.take(),
+                }),
             },
-            Correct::Failed { iterations, residual } => Some(StopReason::CorrectorFailed {
+            Correct::Failed { iterations, residual } => Some(BranchEnd::CorrectorFailed {
                 x: pred.0,
                 p: pred.1,
                 iterations,
                 residual,
             }),
-            Correct::System { x, p } => Some(StopReason::SystemFailed { x, p }),
+            Correct::System { x, p } => Some(BranchEnd::ResidualFailed {
+                x,
+                p,
+                error: w.error.take(),
+            }),
         };
         if ds <= cfg.ds_min {
-            break failure.unwrap_or(StopReason::CorrectorFailed {
+            break failure.unwrap_or(BranchEnd::CorrectorFailed {
                 x: pred.0,
                 p: pred.1,
                 iterations: 0,
@@ -397,7 +481,7 @@ pub fn follow<E, R: FnMut(f64, f64) -> Result<f64, E>>(
     Ok(Branch {
         points,
         folds,
-        stop,
+        end,
         evaluations: w.evals,
         config: *cfg,
     })
