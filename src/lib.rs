@@ -2,7 +2,8 @@
 //!
 //! This root package re-exports the layers — [`kinetic`] (constitutive closures),
 //! [`geometry`] (boundary geometry and quadrature), [`boundary`] (vibration statistics and
-//! transfer rates) — and owns the figure registry that `cargo xtask figures` regenerates.
+//! transfer rates) — and owns the figure registry that `cargo xtask figures` regenerates and the
+//! one SVG renderer ([`plot`]) that the figures and the command line draw with.
 //!
 //! ```
 //! use granbc::boundary::vibration::Vibration;
@@ -15,3 +16,4 @@ pub use geometry;
 pub use kinetic;
 
 pub mod figures;
+pub mod plot;

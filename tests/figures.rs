@@ -1,7 +1,9 @@
-//! Every registered figure passes its physics check, matches its insta snapshot, and matches
-//! the committed CSV that `cargo xtask figures` wrote (so stale figures fail `cargo test`).
+//! Every registered figure, at [`Fidelity::Quick`], passes its physics check and matches its
+//! insta snapshot; a figure whose quick table is its full table also matches the committed CSV
+//! that `cargo xtask figures` wrote (so stale figures fail `cargo test`). The rule is in the
+//! docs of `granbc::figures`.
 
-use granbc::figures::registry;
+use granbc::figures::{Fidelity, registry};
 use std::path::Path;
 
 #[test]
@@ -9,10 +11,15 @@ fn every_figure_passes_its_check_and_matches_its_snapshot() {
     let figures = registry();
     assert!(!figures.is_empty(), "the registry is empty");
     for fig in figures {
-        let table = fig.run().unwrap_or_else(|e| panic!("{e}"));
+        let table = fig.run(Fidelity::Quick).unwrap_or_else(|e| panic!("{e}"));
+        let name = fig.snapshot_name(Fidelity::Quick);
         insta::with_settings!({ snapshot_path => "snapshots", prepend_module_to_snapshot => false }, {
-            insta::assert_snapshot!(fig.id, table.snapshot_text());
+            insta::assert_snapshot!(name.as_str(), table.snapshot_text());
         });
+        if !fig.matches_committed(Fidelity::Quick) {
+            // Only `cargo xtask figures --check` compares the full table with the committed one.
+            continue;
+        }
         let committed = Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("figures")
             .join(fig.group)

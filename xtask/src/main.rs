@@ -1,5 +1,5 @@
 //! Project automation: `cargo xtask figures [--check] [--only ID]` regenerates (or checks) every
-//! figure of the registry in `granbc::figures`; `cargo xtask verify` runs the full verification
+//! figure of the registry in `granbc::figures`, at full fidelity; `cargo xtask verify` runs the full verification
 //! grids of the transfer rates against their defining integrals; `cargo xtask workprec [--quick]`
 //! regenerates the work-precision tables of the Chapter 4 solves in
 //! `docs/performance-workprec.md`.
@@ -8,7 +8,7 @@ mod verify;
 mod workprec;
 
 use anyhow::{Context, Result, bail};
-use granbc::figures::{Table, registry};
+use granbc::figures::{Fidelity, Table, registry};
 use std::path::{Path, PathBuf};
 
 fn root() -> PathBuf {
@@ -80,7 +80,9 @@ fn figures(args: &[String]) -> Result<()> {
             continue;
         }
         let t0 = std::time::Instant::now();
-        let table = fig.run().with_context(|| format!("figure {}", fig.id))?;
+        let table = fig
+            .run(Fidelity::Full)
+            .with_context(|| format!("figure {}", fig.id))?;
         let dir = out.join(fig.group);
         let csv_path = dir.join(format!("{}.csv", fig.id));
         let csv = table.csv();
@@ -100,11 +102,8 @@ fn figures(args: &[String]) -> Result<()> {
             std::fs::write(&csv_path, &csv)?;
             let j = serde_json::to_string_pretty(&json(&table, fig.caption))?;
             std::fs::write(dir.join(format!("{}.json", fig.id)), j + "\n")?;
-            if let Some(plot) = &table.plot {
-                std::fs::write(
-                    dir.join(format!("{}.svg", fig.id)),
-                    granbc::figures::svg::render(&table, plot),
-                )?;
+            if let Some(svg) = table.svg() {
+                std::fs::write(dir.join(format!("{}.svg", fig.id)), svg)?;
             }
         }
         index.push((

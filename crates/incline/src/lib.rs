@@ -28,6 +28,7 @@
 //! ```
 
 pub mod branch;
+pub mod catalogue;
 pub mod checks;
 mod error;
 pub mod model;

@@ -1,7 +1,21 @@
-//! A small dependency-free SVG line plot of a [`Table`] (pure: returns the SVG text).
+//! The project's one SVG renderer: a small dependency-free line plot (pure: returns the SVG
+//! text). The figures (`cargo xtask figures`, through [`crate::figures::Table::svg`]) and the
+//! command line's `--plot` outputs (`granbc_cli::report`) both draw through [`render`].
 
-use super::{PlotSpec, Table};
 use std::fmt::Write as _;
+
+/// What to draw from a table's columns.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlotSpec {
+    /// Column used as abscissa.
+    pub x: usize,
+    /// Columns drawn as lines, with their legend labels.
+    pub ys: Vec<(usize, String)>,
+    /// Axis labels.
+    pub x_label: String,
+    /// Axis labels.
+    pub y_label: String,
+}
 
 const W: f64 = 720.0;
 const H: f64 = 480.0;
@@ -35,12 +49,13 @@ fn esc(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
 }
 
-/// Renders the plot of `table` described by `spec`.
-pub fn render(table: &Table, spec: &PlotSpec) -> String {
-    let xs: Vec<f64> = table.rows.iter().map(|r| r[spec.x]).collect();
+/// Renders the plot titled `title` of the table `rows` (one `Vec` a row, indexed by the
+/// columns of `spec`); non-finite values are left out of their line.
+pub fn render(title: &str, rows: &[Vec<f64>], spec: &PlotSpec) -> String {
+    let xs: Vec<f64> = rows.iter().map(|r| r[spec.x]).collect();
     let (mut ylo, mut yhi) = (f64::INFINITY, f64::NEG_INFINITY);
     for (c, _) in &spec.ys {
-        for r in &table.rows {
+        for r in rows {
             if r[*c].is_finite() {
                 ylo = ylo.min(r[*c]);
                 yhi = yhi.max(r[*c]);
@@ -70,7 +85,7 @@ pub fn render(table: &Table, spec: &PlotSpec) -> String {
     let _ = writeln!(
         s,
         r#"<text x="12" y="24" text-anchor="start" font-size="14">{}</text>"#,
-        esc(table.title)
+        esc(title)
     );
     let _ = writeln!(
         s,
@@ -116,8 +131,7 @@ pub fn render(table: &Table, spec: &PlotSpec) -> String {
     );
     for (n, (c, label)) in spec.ys.iter().enumerate() {
         let color = COLORS[n % COLORS.len()];
-        let pts: Vec<String> = table
-            .rows
+        let pts: Vec<String> = rows
             .iter()
             .filter(|r| r[*c].is_finite())
             .map(|r| format!("{:.2},{:.2}", px(r[spec.x]), py(r[*c])))
