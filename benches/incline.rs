@@ -1,51 +1,19 @@
-//! Cost of the Chapter 4 solves (issue 3 targets: one steady solve with anisotropic vibration
+//! Cost of the Chapter 4 solves on the reference scenes of `incline::catalogue` (issue 3 targets: one steady solve with anisotropic vibration
 //! at the `default` preset ≤ 1 ms; the Fig. 4.8 sweep ≤ 100 ms). Results and the work-precision
 //! table: `docs/performance.md`.
 //!
 //! Run: `cargo bench --bench incline -- --warm-up-time 1 --measurement-time 5`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use incline::scene::StatisticalVibration;
-use incline::{Model, Scene};
-use std::f64::consts::FRAC_PI_6;
+use incline::{Model, Scene, catalogue};
 use std::hint::black_box;
-
-/// α = 1, V_t² = V_n² = 1.5, V_τ² = 0, b₁₂ = 0.75 (ζ = 60°): anisotropic, b₁₂ ≠ 0, B₂₃ = 0.
-fn anisotropic_incline() -> Scene {
-    let vib = StatisticalVibration {
-        alpha: 1.0,
-        vt2: 1.5,
-        vn2: 1.5,
-        vtau2: 0.0,
-        b12: 0.75,
-        ..Default::default()
-    };
-    Scene::simple(0.9, 0.9, FRAC_PI_6, vib, 13.5, 6.6)
-}
-
-/// Fig. 4.2: horizontal bed, α = 2, purely normal vibration (V_n² = 3), m_t = 5.
-fn horizontal_bed() -> Scene {
-    let vib = StatisticalVibration {
-        alpha: 2.0,
-        vt2: 0.0,
-        vn2: 3.0,
-        vtau2: 0.0,
-        ..Default::default()
-    };
-    Scene::simple(0.9, 0.9, FRAC_PI_6, vib, 0.0, 5.0)
-}
 
 /// Fig. 4.8: α = 0, θ = π/6, e = e_w = 0.9, φ = 13.5°, w_top prescribed (hold-up m_t is an
 /// output): 40 points w_top = 0.025 k, k = 1..40 (the three flows of Fig. 4.9 at m_t = 6.6 have
 /// w_top = 0.112, 0.247, 0.536).
 fn fig_4_8_scenes() -> Vec<Scene> {
     (1..=40)
-        .map(|k| {
-            let mut s = Scene::simple(0.9, 0.9, FRAC_PI_6, StatisticalVibration::default(), 13.5, 1.0);
-            s.flow.m_t = None;
-            s.flow.w_top = Some(0.025 * f64::from(k));
-            s
-        })
+        .map(|k| catalogue::fig4_8_free_surface(0.025 * f64::from(k)))
         .collect()
 }
 
@@ -53,7 +21,7 @@ fn solves(c: &mut Criterion) {
     let mut g = c.benchmark_group("incline");
     g.sample_size(10);
 
-    let aniso = Model::new(&anisotropic_incline()).expect("valid scene");
+    let aniso = Model::new(&catalogue::anisotropic_incline()).expect("valid scene");
     g.bench_function("solve/anisotropic-incline/default", |b| {
         b.iter(|| black_box(&aniso).solve().expect("steady flow"))
     });
@@ -86,7 +54,7 @@ fn solves(c: &mut Criterion) {
                 .expect("shot")
         })
     });
-    let mut scan = anisotropic_incline();
+    let mut scan = catalogue::anisotropic_incline();
     scan.solver.rtol = Some(scan.solver.scan_rtol);
     let scan = Model::new(&scan).expect("valid scene");
     g.bench_function("core-residual/anisotropic-incline/scan-tolerance", |b| {
@@ -111,7 +79,7 @@ fn solves(c: &mut Criterion) {
         })
     });
 
-    let bed = Model::new(&horizontal_bed()).expect("valid scene");
+    let bed = Model::new(&catalogue::fig4_2_bed(catalogue::BED_M_T)).expect("valid scene");
     g.bench_function("solve/horizontal-bed-fig4.2/default", |b| {
         b.iter(|| black_box(&bed).solve().expect("steady flow"))
     });

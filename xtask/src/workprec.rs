@@ -7,9 +7,8 @@
 //! machine is recorded at the start and the end of the run, since the machine may be shared.
 
 use anyhow::{Context, Result, bail};
-use incline::scene::{MethodName, PresetName, StatisticalVibration};
-use incline::{Model, Scene, Solution, SteadyFlows};
-use std::f64::consts::FRAC_PI_6;
+use incline::scene::{MethodName, PresetName};
+use incline::{Model, Scene, Solution, SteadyFlows, catalogue};
 use std::fmt::Write as _;
 use std::hint::black_box;
 use std::path::Path;
@@ -74,39 +73,24 @@ struct SceneDef {
 }
 
 fn scenes() -> Vec<SceneDef> {
-    let horizontal = StatisticalVibration {
-        alpha: 2.0,
-        vt2: 0.0,
-        vn2: 3.0,
-        vtau2: 0.0,
-        ..Default::default()
-    };
-    let vibrating = StatisticalVibration {
-        alpha: 1.0,
-        vt2: 1.5,
-        vn2: 1.5,
-        vtau2: 0.0,
-        b12: 0.75,
-        ..Default::default()
-    };
     vec![
         SceneDef {
             title: "Horizontal bed (Fig. 4.2: α = 2, V_t² = 0, V_n² = 3, V_τ² = 0, θ = π/6, e = e_w = 0.9, φ = 0, m_t = 5)",
-            scene: Scene::simple(0.9, 0.9, FRAC_PI_6, horizontal, 0.0, 5.0),
+            scene: catalogue::fig4_2_bed(catalogue::BED_M_T),
             report: 0,
             expected: 1,
             breakdown: false,
         },
         SceneDef {
             title: "α = 0 incline (θ = π/6, e = e_w = 0.9, φ = 13.5°, m_t = 6.6), solution #2 of three",
-            scene: Scene::simple(0.9, 0.9, FRAC_PI_6, StatisticalVibration::default(), 13.5, 6.6),
+            scene: catalogue::fig4_9_three_flows(),
             report: 1,
             expected: 3,
             breakdown: false,
         },
         SceneDef {
             title: "Vibrating incline (α = 1, V_t² = V_n² = 1.5, V_τ² = 0, b₁₂ = 0.75, θ = π/6, e = e_w = 0.9, φ = 13.5°, m_t = 6.6)",
-            scene: Scene::simple(0.9, 0.9, FRAC_PI_6, vibrating, 13.5, 6.6),
+            scene: catalogue::anisotropic_incline(),
             report: 0,
             expected: 1,
             breakdown: true,

@@ -7,7 +7,7 @@
 //! free-surface temperature.
 
 use crate::CliError;
-use granbc::figures::{PlotSpec, Table, svg};
+use granbc::plot::{self, PlotSpec};
 use incline::{Model, Profiles, RootRecord, Scalars, Scene, SolverRecord, SteadyFlows};
 use serde::Serialize;
 use solve::ode::Method;
@@ -376,19 +376,6 @@ impl RunReport {
                     row
                 })
                 .collect();
-            let mut columns = vec!["Y"];
-            columns.extend(self.solutions.iter().map(|_| stem));
-            let table = Table {
-                id: "profile",
-                title,
-                equations: "eqs. (4.8), (4.9), (4.12), (4.13)",
-                parameters: Vec::new(),
-                columns,
-                rows,
-                significant_digits: 6,
-                zero_floor: 0.0,
-                plot: None,
-            };
             let spec = PlotSpec {
                 x: 0,
                 ys: self
@@ -400,7 +387,7 @@ impl RunReport {
                 x_label: "Y".into(),
                 y_label: label.into(),
             };
-            out.push((format!("{stem}.svg"), svg::render(&table, &spec)));
+            out.push((format!("{stem}.svg"), plot::render(title, &rows, &spec)));
         }
         out
     }

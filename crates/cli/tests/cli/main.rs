@@ -2,6 +2,7 @@
 //! error messages for bad scenes, sweeps (parallel = serial) and a smoke test of the binary.
 
 mod binary;
+mod catalogue;
 mod errors;
 mod examples;
 mod formats;

@@ -2,7 +2,7 @@
 //! docs/parts/incline.md (Fig. 4.2/4.3/4.9/4.16 rows, the steady range at alpha = 0).
 
 use incline::scene::StatisticalVibration;
-use incline::{Model, Scene, checks};
+use incline::{Model, Scene, catalogue, checks};
 use std::f64::consts::FRAC_PI_6;
 
 fn run(scene: &Scene) {
@@ -29,56 +29,27 @@ fn run(scene: &Scene) {
 #[test]
 #[ignore]
 fn explore() {
-    let vib = StatisticalVibration {
-        alpha: 2.0,
-        vt2: 0.0,
-        vn2: 3.0,
-        vtau2: 0.0,
-        ..Default::default()
-    };
     for mt in [2.5, 5.0, 10.0, 20.0] {
         println!("--- Fig 4.2 m_t = {mt}");
-        run(&Scene::simple(0.9, 0.9, FRAC_PI_6, vib, 0.0, mt));
+        run(&catalogue::fig4_2_bed(mt));
     }
     for phi in [6.0, 10.0, 13.5, 15.0, 16.0] {
         println!("--- alpha 0 phi = {phi}");
-        run(&Scene::simple(
-            0.9,
-            0.9,
-            FRAC_PI_6,
-            StatisticalVibration::default(),
-            phi,
-            6.6,
-        ));
+        run(&catalogue::alpha0_incline(catalogue::THETA, phi, 6.6));
     }
 }
 
 #[test]
 #[ignore]
 fn explore_errors() {
-    let vib = StatisticalVibration {
-        alpha: 2.0,
-        vt2: 0.0,
-        vn2: 3.0,
-        vtau2: 0.0,
-        ..Default::default()
-    };
-    let m = Model::new(&Scene::simple(0.9, 0.9, FRAC_PI_6, vib, 0.0, 20.0)).unwrap();
+    let m = Model::new(&catalogue::fig4_2_bed(20.0)).unwrap();
     for w in [1e-4, 1e-3, 0.005, 0.02, 0.1, 1.0, 5.0] {
         println!(
             "m20 w {w}: {:?}",
             m.residual_for_holdup(w, 20.0).map(|r| r.1.residual)
         );
     }
-    let m = Model::new(&Scene::simple(
-        0.9,
-        0.9,
-        FRAC_PI_6,
-        StatisticalVibration::default(),
-        10.0,
-        6.6,
-    ))
-    .unwrap();
+    let m = Model::new(&catalogue::alpha0_incline(catalogue::THETA, 10.0, 6.6)).unwrap();
     for w in [1e-4, 1e-3, 0.005, 0.02, 0.1, 1.0, 5.0, 20.0] {
         println!(
             "phi10 w {w}: {:?}",
@@ -90,14 +61,7 @@ fn explore_errors() {
 #[test]
 #[ignore]
 fn explore_m20() {
-    let vib = StatisticalVibration {
-        alpha: 2.0,
-        vt2: 0.0,
-        vn2: 3.0,
-        vtau2: 0.0,
-        ..Default::default()
-    };
-    let m = Model::new(&Scene::simple(0.9, 0.9, FRAC_PI_6, vib, 0.0, 20.0)).unwrap();
+    let m = Model::new(&catalogue::fig4_2_bed(20.0)).unwrap();
     for k in 0..30 {
         let w = 1e-8 * 10f64.powf(k as f64 * 0.2);
         let r = m.residual_for_holdup(w, 20.0);
@@ -121,7 +85,7 @@ fn explore_steady_range() {
         .chain((0..=10).map(|k| 15.5 + 0.05 * k as f64))
         .collect();
     for phi in phis {
-        let mut scene = Scene::simple(0.9, 0.9, FRAC_PI_6, StatisticalVibration::default(), phi, 1.0);
+        let mut scene = catalogue::alpha0_incline(catalogue::THETA, phi, 1.0);
         scene.flow.m_t = None;
         let mut best: Option<(f64, f64, f64)> = None;
         let mut nsol = 0;
@@ -172,17 +136,7 @@ fn explore_rows() {
         }
     };
     for mt in [2.5, 5.0, 10.0, 20.0] {
-        let vib = StatisticalVibration {
-            alpha: 2.0,
-            vt2: 0.0,
-            vn2: 3.0,
-            vtau2: 0.0,
-            ..Default::default()
-        };
-        row(
-            format!("fig4.2 m_t={mt}"),
-            &Scene::simple(0.9, 0.9, FRAC_PI_6, vib, 0.0, mt),
-        );
+        row(format!("fig4.2 m_t={mt}"), &catalogue::fig4_2_bed(mt));
     }
     for vn2 in [0.0, 1.0, 2.0, 3.0] {
         let vib = StatisticalVibration {
@@ -197,22 +151,12 @@ fn explore_rows() {
             &Scene::simple(0.9, 0.9, FRAC_PI_6, vib, 0.0, 5.0),
         );
     }
-    row(
-        "fig4.9".into(),
-        &Scene::simple(0.9, 0.9, FRAC_PI_6, StatisticalVibration::default(), 13.5, 6.6),
-    );
+    row("fig4.9".into(), &catalogue::fig4_9_three_flows());
     for phi in [0.0, 1.8, 2.12, 7.73, 10.0] {
-        let vib = StatisticalVibration {
-            alpha: 2.0,
-            vt2: 1.5,
-            vn2: 1.5,
-            vtau2: 0.0,
-            zeta_deg: Some(180.0),
-            ..Default::default()
-        };
+        let vib = catalogue::fig4_16_vibration();
         row(
             format!("fig4.16 phi={phi}"),
-            &Scene::simple(0.9, 0.9, std::f64::consts::FRAC_PI_3, vib, phi, 6.77),
+            &catalogue::vibrating_incline(std::f64::consts::FRAC_PI_3, vib, phi, catalogue::UPHILL_M_T),
         );
     }
 }

@@ -1,9 +1,9 @@
 //! Physics checks, trends and extremes.
 
 use incline::scene::{MethodName, PresetName, StatisticalVibration};
-use incline::{InclineError, Model, Scene, SteadyFlows, checks};
+use incline::{InclineError, Model, Scene, SteadyFlows, catalogue, checks};
 use solve::ode::Method;
-use std::f64::consts::{FRAC_PI_2, FRAC_PI_6};
+use std::f64::consts::{FRAC_PI_2, FRAC_PI_3, FRAC_PI_6};
 
 fn normal(alpha: f64, vn2: f64) -> StatisticalVibration {
     // V_t² = 0 (Figs. 4.2-4.4): the rest is in τ.
@@ -12,31 +12,6 @@ fn normal(alpha: f64, vn2: f64) -> StatisticalVibration {
         vt2: 0.0,
         vn2,
         vtau2: 3.0 - vn2,
-        ..Default::default()
-    }
-}
-
-/// α = 1, V_t² = V_n² = 1.5, V_τ² = 0, b₁₂ = 0.75: the anisotropic vibration of the solve
-/// benchmark (b₁₂ ≠ 0, B₂₃ = 0).
-fn anisotropic() -> StatisticalVibration {
-    StatisticalVibration {
-        alpha: 1.0,
-        vt2: 1.5,
-        vn2: 1.5,
-        vtau2: 0.0,
-        b12: 0.75,
-        ..Default::default()
-    }
-}
-
-/// α = 2, V_t² = V_n² = 1.5, V_τ² = 0, ζ = 180° (b₁₂ = −1.5): the vibration of Figs 4.16–4.17.
-fn fig_4_16() -> StatisticalVibration {
-    StatisticalVibration {
-        alpha: 2.0,
-        vt2: 1.5,
-        vn2: 1.5,
-        vtau2: 0.0,
-        zeta_deg: Some(180.0),
         ..Default::default()
     }
 }
@@ -61,12 +36,17 @@ fn rtol(model: &Model) -> f64 {
 #[test]
 fn energy_balance_and_holdup_on_a_grid() {
     let scenes = [
-        Scene::simple(0.9, 0.9, FRAC_PI_6, normal(2.0, 3.0), 0.0, 2.5),
+        catalogue::fig4_2_bed(2.5),
         Scene::simple(0.9, 0.9, FRAC_PI_6, normal(2.0, 1.0), 0.0, 5.0),
         Scene::simple(0.8, 0.95, 1.0, normal(1.0, 2.0), 0.0, 10.0),
-        Scene::simple(0.9, 0.9, FRAC_PI_6, StatisticalVibration::default(), 13.5, 6.6),
+        catalogue::fig4_9_three_flows(),
         Scene::simple(0.9, 0.9, FRAC_PI_6, normal(1.0, 3.0), 13.5, 6.6),
-        Scene::simple(0.9, 0.9, std::f64::consts::FRAC_PI_3, fig_4_16(), 5.0, 6.77),
+        catalogue::vibrating_incline(
+            FRAC_PI_3,
+            catalogue::fig4_16_vibration(),
+            5.0,
+            catalogue::UPHILL_M_T,
+        ),
     ];
     let mut count = 0;
     for scene in &scenes {
@@ -104,7 +84,7 @@ fn energy_balance_and_holdup_on_a_grid() {
 fn fig_4_2_heavier_beds_are_colder_especially_at_the_top() {
     let mut rows = Vec::new();
     for mt in [2.5, 5.0, 10.0, 20.0] {
-        let (_, f) = solve(&Scene::simple(0.9, 0.9, FRAC_PI_6, normal(2.0, 3.0), 0.0, mt));
+        let (_, f) = solve(&catalogue::fig4_2_bed(mt));
         let f = f.unwrap_or_else(|e| panic!("m_t = {mt}: {e}"));
         assert_eq!(f.solutions.len(), 1, "m_t = {mt}");
         let s = f.solutions[0].scalars;
@@ -143,15 +123,8 @@ fn fig_4_3_normal_vibration_thermalizes_better() {
 fn horizontal_bed_moves_uniformly_with_the_b12_slip() {
     let mut u = Vec::new();
     for zeta in [0.0, 60.0, 90.0] {
-        let vib = StatisticalVibration {
-            alpha: 2.0,
-            vt2: 1.5,
-            vn2: 1.5,
-            vtau2: 0.0,
-            zeta_deg: Some(zeta),
-            ..Default::default()
-        };
-        let (_, f) = solve(&Scene::simple(0.9, 0.9, FRAC_PI_6, vib, 0.0, 5.0));
+        let vib = catalogue::vibration(catalogue::BED_ALPHA, 1.5, Some(zeta));
+        let (_, f) = solve(&catalogue::bed(FRAC_PI_6, vib, 5.0));
         let f = f.unwrap();
         let sol = &f.solutions[0];
         let s = sol.scalars;
@@ -172,14 +145,7 @@ fn horizontal_bed_moves_uniformly_with_the_b12_slip() {
 /// m_t = 6.6; the hottest at the top (#3) is the fastest and most dilute.
 #[test]
 fn fig_4_9_three_flows_at_mt_6_6() {
-    let (_, f) = solve(&Scene::simple(
-        0.9,
-        0.9,
-        FRAC_PI_6,
-        StatisticalVibration::default(),
-        13.5,
-        6.6,
-    ));
+    let (_, f) = solve(&catalogue::fig4_9_three_flows());
     let f = f.unwrap();
     assert_eq!(
         f.solutions.len(),
@@ -203,7 +169,7 @@ fn fig_4_9_three_flows_at_mt_6_6() {
 /// hold-up (first base below the surface).
 #[test]
 fn prescribed_w_top_recovers_the_holdup() {
-    let scene = Scene::simple(0.9, 0.9, FRAC_PI_6, StatisticalVibration::default(), 13.5, 6.6);
+    let scene = catalogue::fig4_9_three_flows();
     let (model, f) = solve(&scene);
     let f = f.unwrap();
     let tol = 1e3 * rtol(&model);
@@ -224,14 +190,7 @@ fn prescribed_w_top_recovers_the_holdup() {
 
 #[test]
 fn profiles_span_base_to_surface() {
-    let (_, f) = solve(&Scene::simple(
-        0.9,
-        0.9,
-        FRAC_PI_6,
-        StatisticalVibration::default(),
-        13.5,
-        6.6,
-    ));
+    let (_, f) = solve(&catalogue::fig4_9_three_flows());
     let f = f.unwrap();
     let sol = &f.solutions[0];
     let p = sol.profiles(51, None).unwrap();
@@ -251,14 +210,7 @@ fn profiles_span_base_to_surface() {
 /// error says "no steady state in range" and names the range searched.
 #[test]
 fn above_the_steady_range_is_a_typed_error() {
-    let (_, f) = solve(&Scene::simple(
-        0.9,
-        0.9,
-        FRAC_PI_6,
-        StatisticalVibration::default(),
-        16.0,
-        6.6,
-    ));
+    let (_, f) = solve(&catalogue::alpha0_incline(catalogue::THETA, 16.0, 6.6));
     let e = f.unwrap_err();
     assert!(
         matches!(e, InclineError::NoSteadyState { w_min, w_max, .. } if w_min == 1e-6 && w_max == 20.0),
@@ -305,14 +257,8 @@ fn extremes_converge_or_fail_typed() {
             "V_n^2 = 0",
             Scene::simple(0.9, 0.9, FRAC_PI_6, normal(2.0, 0.0), 0.0, 5.0),
         ),
-        (
-            "m_t = 0.05",
-            Scene::simple(0.9, 0.9, FRAC_PI_6, normal(2.0, 3.0), 0.0, 0.05),
-        ),
-        (
-            "m_t = 25",
-            Scene::simple(0.9, 0.9, FRAC_PI_6, normal(2.0, 3.0), 0.0, 25.0),
-        ),
+        ("m_t = 0.05", catalogue::fig4_2_bed(0.05)),
+        ("m_t = 25", catalogue::fig4_2_bed(25.0)),
         (
             "phi 15.8, alpha 0",
             Scene::simple(0.9, 0.9, FRAC_PI_6, iso, 15.8, 6.6),
@@ -360,7 +306,7 @@ fn extremes_converge_or_fail_typed() {
 /// The dissertation's RK4 as an override gives the same root as Dormand–Prince.
 #[test]
 fn rk4_override_agrees() {
-    let mut scene = Scene::simple(0.9, 0.9, FRAC_PI_6, normal(2.0, 3.0), 0.0, 5.0);
+    let mut scene = catalogue::fig4_2_bed(5.0);
     // The root lies near w_top = 0.24; a narrow scan keeps the fixed-step runs short.
     scene.solver.w_top_min = 0.1;
     scene.solver.w_top_max = 1.0;
@@ -380,7 +326,7 @@ fn rk4_override_agrees() {
 /// Dormand–Prince finds no flow there at all.
 #[test]
 fn rk4_false_root_is_rejected_by_the_energy_balance() {
-    let mut scene = Scene::simple(0.9, 0.9, FRAC_PI_6, StatisticalVibration::default(), 13.5, 6.6);
+    let mut scene = catalogue::fig4_9_three_flows();
     scene.solver.w_top_min = 0.012;
     scene.solver.w_top_max = 0.03;
     scene.solver.scan_points = 8;
@@ -408,9 +354,14 @@ fn rk4_false_root_is_rejected_by_the_energy_balance() {
 #[test]
 fn core_residual_equals_the_full_shot() {
     let scenes = [
-        Scene::simple(0.9, 0.9, FRAC_PI_6, normal(2.0, 3.0), 0.0, 5.0),
-        Scene::simple(0.9, 0.9, FRAC_PI_6, StatisticalVibration::default(), 13.5, 6.6),
-        Scene::simple(0.9, 0.9, std::f64::consts::FRAC_PI_3, fig_4_16(), 7.73, 6.77),
+        catalogue::fig4_2_bed(5.0),
+        catalogue::fig4_9_three_flows(),
+        catalogue::vibrating_incline(
+            FRAC_PI_3,
+            catalogue::fig4_16_vibration(),
+            7.73,
+            catalogue::UPHILL_M_T,
+        ),
     ];
     for s in &scenes {
         let m = Model::new(s).unwrap();
@@ -430,14 +381,14 @@ fn core_residual_equals_the_full_shot() {
 /// full accuracy) on scenes with one and three flows, none, and a deep cold bed.
 #[test]
 fn adaptive_scan_finds_the_fine_scans_flows() {
-    let aniso = anisotropic();
+    let aniso = catalogue::anisotropic_vibration();
     let scenes = [
-        Scene::simple(0.9, 0.9, FRAC_PI_6, StatisticalVibration::default(), 13.5, 6.5),
-        Scene::simple(0.9, 0.9, FRAC_PI_6, StatisticalVibration::default(), 13.5, 7.0),
-        Scene::simple(0.9, 0.9, FRAC_PI_6, StatisticalVibration::default(), 13.5, 7.7),
-        Scene::simple(0.9, 0.9, FRAC_PI_6, aniso, 0.0, 6.6),
-        Scene::simple(0.9, 0.9, FRAC_PI_6, aniso, 15.0, 6.6),
-        Scene::simple(0.9, 0.9, FRAC_PI_6, normal(2.0, 3.0), 0.0, 20.0),
+        catalogue::alpha0_incline(catalogue::THETA, 13.5, 6.5),
+        catalogue::alpha0_incline(catalogue::THETA, 13.5, 7.0),
+        catalogue::alpha0_incline(catalogue::THETA, 13.5, 7.7),
+        catalogue::vibrating_incline(catalogue::THETA, aniso, 0.0, catalogue::M_T),
+        catalogue::vibrating_incline(catalogue::THETA, aniso, 15.0, catalogue::M_T),
+        catalogue::fig4_2_bed(20.0),
     ];
     for s in &scenes {
         let mut fine = s.clone();
@@ -518,7 +469,7 @@ fn random_scenes_find_the_fine_scans_flows() {
 /// cannot.
 #[test]
 fn solve_near_finds_the_nearest_flow() {
-    let three = Scene::simple(0.9, 0.9, FRAC_PI_6, StatisticalVibration::default(), 13.5, 6.6);
+    let three = catalogue::fig4_9_three_flows();
     let m = Model::new(&three).unwrap();
     let all = m.solve().unwrap();
     assert_eq!(all.solutions.len(), 3);
@@ -539,7 +490,7 @@ fn solve_near_finds_the_nearest_flow() {
         Err(InclineError::OutOfRange { .. })
     ));
     // No steady flow at m_t = 25 (Fig 4.8's hold-up never reaches it).
-    let none = Scene::simple(0.9, 0.9, FRAC_PI_6, StatisticalVibration::default(), 13.5, 25.0);
+    let none = catalogue::alpha0_incline(catalogue::THETA, 13.5, 25.0);
     assert!(matches!(
         Model::new(&none).unwrap().solve_near(0.3),
         Err(InclineError::NoSteadyState { .. })
@@ -566,11 +517,10 @@ fn solve_near_finds_the_nearest_flow() {
 /// of Fig 4.2, the three flows of Fig 4.9.
 #[test]
 fn the_accepted_root_is_within_its_reported_error() {
-    let aniso = anisotropic();
     let scenes = [
-        Scene::simple(0.9, 0.9, FRAC_PI_6, aniso, 13.5, 6.6),
-        Scene::simple(0.9, 0.9, FRAC_PI_6, normal(2.0, 3.0), 0.0, 5.0),
-        Scene::simple(0.9, 0.9, FRAC_PI_6, StatisticalVibration::default(), 13.5, 6.6),
+        catalogue::anisotropic_incline(),
+        catalogue::fig4_2_bed(5.0),
+        catalogue::fig4_9_three_flows(),
     ];
     let tight = solve::root::RootConfig {
         x_tol: 1e-15,
@@ -611,7 +561,7 @@ fn the_accepted_root_is_within_its_reported_error() {
 /// bit for bit.
 #[test]
 fn parallel_scan_is_deterministic() {
-    let scene = Scene::simple(0.9, 0.9, FRAC_PI_6, StatisticalVibration::default(), 13.5, 6.6);
+    let scene = catalogue::fig4_9_three_flows();
     let m = Model::new(&scene).unwrap();
     let serial = rayon::ThreadPoolBuilder::new()
         .num_threads(1)

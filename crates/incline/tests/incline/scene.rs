@@ -1,18 +1,11 @@
 //! Scene validation: every error names the key and the allowed range.
 
 use incline::scene::{StatisticalVibration, VibrationSpec};
-use incline::{InclineError, Model, Scene};
-use std::f64::consts::FRAC_PI_6;
+use incline::{InclineError, Model, Scene, catalogue};
 
+/// The Fig. 4.2 bed at m_t = 5 (`incline::catalogue`).
 fn base_scene() -> Scene {
-    let vib = StatisticalVibration {
-        alpha: 2.0,
-        vt2: 0.0,
-        vn2: 3.0,
-        vtau2: 0.0,
-        ..Default::default()
-    };
-    Scene::simple(0.9, 0.9, FRAC_PI_6, vib, 0.0, 5.0)
+    catalogue::fig4_2_bed(5.0)
 }
 
 fn key_of(e: InclineError) -> &'static str {
