@@ -9,7 +9,7 @@
 use crate::CliError;
 use crate::app::{AppError, Application, ErrorKind, Report};
 use crate::report::{Format, num, to_json};
-use granbc::figures::{PlotSpec, Table, svg};
+use granbc::plot::{self, PlotSpec};
 use incline::{InclineError, Model, Profiles, RootRecord, Scalars, Scene, SolverRecord, SteadyFlows};
 use serde::Serialize;
 use solve::ode::Method;
@@ -360,19 +360,6 @@ impl RunReport {
                     row
                 })
                 .collect();
-            let mut columns = vec!["Y"];
-            columns.extend(self.solutions.iter().map(|_| stem));
-            let table = Table {
-                id: "profile",
-                title,
-                equations: "eqs. (4.8), (4.9), (4.12), (4.13)",
-                parameters: Vec::new(),
-                columns,
-                rows,
-                significant_digits: 6,
-                zero_floor: 0.0,
-                plot: None,
-            };
             let spec = PlotSpec {
                 x: 0,
                 ys: self
@@ -384,7 +371,7 @@ impl RunReport {
                 x_label: "Y".into(),
                 y_label: label.into(),
             };
-            out.push((format!("{stem}.svg"), svg::render(&table, &spec)));
+            out.push((format!("{stem}.svg"), plot::render(title, &rows, &spec)));
         }
         out
     }

@@ -3,6 +3,7 @@
 
 mod application;
 mod binary;
+mod catalogue;
 mod errors;
 mod examples;
 mod formats;
