@@ -185,7 +185,7 @@ pub fn run_scene(scene: &Scene) -> Result<RunReport, CliError> {
     match model.solve() {
         Ok(flows) => report(scene, &flows),
         Err(e) => {
-            let hint = no_flow_hint(scene, &e);
+            let hint = no_flow_hint(&model, &e);
             let mut err = CliError::from(e);
             if let (CliError::NoSolution { hint: h, .. }, Some(hint)) = (&mut err, hint) {
                 *h = hint;
@@ -196,8 +196,8 @@ pub fn run_scene(scene: &Scene) -> Result<RunReport, CliError> {
 }
 
 /// What a user can do when a scene has no steady flow in the range searched: on an incline,
-/// the steady range in φ at the scene's hold-up ([`crate::range::steady_range`]).
-fn no_flow_hint(scene: &Scene, e: &InclineError) -> Option<String> {
+/// the steady range in φ at the scene's hold-up ([`incline::range::steady_range`]).
+fn no_flow_hint(model: &Model, e: &InclineError) -> Option<String> {
     let InclineError::NoSteadyState { phi_deg, .. } = *e else {
         return None;
     };
@@ -207,9 +207,9 @@ fn no_flow_hint(scene: &Scene, e: &InclineError) -> Option<String> {
                 .into(),
         );
     }
-    let step = crate::range::GRID_STEP_DEG;
-    let tol = crate::range::TOLERANCE_DEG;
-    Some(match crate::range::steady_range(scene, phi_deg) {
+    let step = incline::range::GRID_STEP_DEG;
+    let tol = incline::range::TOLERANCE_DEG;
+    Some(match incline::range::steady_range(model, phi_deg) {
         Some(r) if (r.lo..=r.hi).contains(&phi_deg) => format!(
             "Flows at neighbouring inclinations exist (steady range at this hold-up about [{:.2}, {:.2}] deg, walking from phi in {step} deg steps and bisecting to {tol} deg); widen solver.w_top_min / solver.w_top_max or raise solver.scan_points.",
             r.lo, r.hi,

@@ -56,7 +56,6 @@ pub mod app;
 pub mod cli;
 mod error;
 pub mod incline;
-pub mod range;
 pub mod report;
 pub mod scene_io;
 pub mod sweep;

@@ -791,11 +791,10 @@ pub fn follow_phi_branch(
             range: "(0, inf)",
         });
     }
-    Model::new(scene)?;
-    let mut s = scene.clone();
+    // One model; each φ is a cheap update (`Model::with_phi`), not a rebuild.
+    let base = Model::new(scene)?;
     let residual = move |x: f64, phi: f64| -> Result<f64, InclineError> {
-        s.flow.phi_deg = phi;
-        let model = Model::new(&s)?;
+        let model = base.with_phi(phi)?;
         model.residual_for_holdup(w_top, x.exp()).map(|(_, b)| b.residual)
     };
     let mut probe = Probe::new(residual);

@@ -32,6 +32,7 @@ pub mod catalogue;
 pub mod checks;
 mod error;
 pub mod model;
+pub mod range;
 pub mod scene;
 pub mod solution;
 

@@ -1,8 +1,9 @@
-//! The steady range in φ of a scene: where a request at an impossible inclination is told
-//! what inclinations would work.
+//! The steady range in φ of a scene at its hold-up: where a request at an impossible
+//! inclination is told what inclinations would work (a walk of [`Model::solve`] over φ by
+//! cheap updates, [`Model::with_phi`]).
 
-use incline::scene::MAX_PHI_DEG;
-use incline::{Model, Scene};
+use crate::Model;
+use crate::scene::MAX_PHI_DEG;
 
 /// Grid spacing (degrees) of the walk over (0, 45].
 pub const GRID_STEP_DEG: f64 = 1.0;
@@ -19,23 +20,22 @@ pub struct SteadyRange {
     pub hi: f64,
 }
 
-/// True when the scene at inclination `phi_deg` has at least one steady flow.
-pub fn has_steady_flow(scene: &Scene, phi_deg: f64) -> bool {
-    let mut s = scene.clone();
-    s.flow.phi_deg = phi_deg;
-    Model::new(&s).and_then(|m| m.solve()).is_ok()
+/// True when the model at inclination `phi_deg` (a cheap update, [`Model::with_phi`]) has at
+/// least one steady flow.
+pub fn has_steady_flow(model: &Model, phi_deg: f64) -> bool {
+    model.with_phi(phi_deg).and_then(|m| m.solve()).is_ok()
 }
 
 /// Bisection between `good` (has a flow) and `bad` (has none), to [`TOLERANCE_DEG`]; returns
 /// the last good φ.
-fn refine(scene: &Scene, mut good: f64, mut bad: f64) -> f64 {
+fn refine(model: &Model, mut good: f64, mut bad: f64) -> f64 {
     // |good − bad| halves each pass: at most log2(GRID_STEP/TOL) + 1 = 8 passes.
     for _ in 0..64 {
         if (good - bad).abs() <= TOLERANCE_DEG {
             break;
         }
         let mid = 0.5 * (good + bad);
-        if has_steady_flow(scene, mid) {
+        if has_steady_flow(model, mid) {
             good = mid;
         } else {
             bad = mid;
@@ -50,7 +50,7 @@ fn refine(scene: &Scene, mut good: f64, mut bad: f64) -> f64 {
 /// bisection of each end to [`TOLERANCE_DEG`]. `None` when no grid point has a steady flow.
 /// A range narrower than the grid step can be missed; of several disjoint intervals the
 /// nearest is reported.
-pub fn steady_range(scene: &Scene, phi_deg: f64) -> Option<SteadyRange> {
+pub fn steady_range(model: &Model, phi_deg: f64) -> Option<SteadyRange> {
     let n = (MAX_PHI_DEG / GRID_STEP_DEG).round() as usize;
     let inside = |p: f64| p > 0.0 && p <= MAX_PHI_DEG;
     // Nearest grid point with a flow, alternating below and above (at most 2n solves).
@@ -60,7 +60,7 @@ pub fn steady_range(scene: &Scene, phi_deg: f64) -> Option<SteadyRange> {
             phi_deg - k as f64 * GRID_STEP_DEG,
             phi_deg + k as f64 * GRID_STEP_DEG,
         ] {
-            if inside(p) && has_steady_flow(scene, p) {
+            if inside(p) && has_steady_flow(model, p) {
                 found = Some(p);
                 break 'search;
             }
@@ -75,14 +75,14 @@ pub fn steady_range(scene: &Scene, phi_deg: f64) -> Option<SteadyRange> {
             let next = good + dir * GRID_STEP_DEG;
             if !inside(next) {
                 let edge = if dir > 0.0 { MAX_PHI_DEG } else { TOLERANCE_DEG };
-                return if has_steady_flow(scene, edge) {
+                return if has_steady_flow(model, edge) {
                     edge
                 } else {
-                    refine(scene, good, edge)
+                    refine(model, good, edge)
                 };
             }
-            if !has_steady_flow(scene, next) {
-                return refine(scene, good, next);
+            if !has_steady_flow(model, next) {
+                return refine(model, good, next);
             }
             good = next;
         }
