@@ -1,6 +1,7 @@
 //! Per-evaluation cost of the transfer rates (issue targets: anisotropic bumpy wall with the
 //! default ξ-rule ≤ 2 µs, isotropic closed form ≤ 0.2 µs, one sieve evaluation ≤ 2 µs), of
-//! Chapter 6's monosized sieve adapter, and of the sieve geometry's reduced φ-integral.
+//! Chapter 6's monosized sieve adapter, of the sieve geometry's reduced φ-integral, of the bumpy wall's
+//! fixed ξ-rules and of the cap functions in each regime of their automatic method.
 //! (These replace the `#[ignore]`d timing tests of `boundary` and `geometry`.)
 
 use boundary::FlowState;
@@ -8,6 +9,7 @@ use boundary::bumpy::BumpyBoundary;
 use boundary::sieve::{DEFAULT_RULE, SieveBoundary, SieveSpecies};
 use boundary::vibration::{Vibration, VibrationStats};
 use criterion::{Criterion, criterion_group, criterion_main};
+use geometry::quad::Rule;
 use geometry::sieve::SieveMesh;
 use geometry::{BumpyWall, Cap};
 use std::hint::black_box;
@@ -41,6 +43,25 @@ fn bumpy(c: &mut Criterion) {
     c.bench_function("bumpy/anisotropic/default", |b| {
         b.iter(|| aniso.rates(black_box(&flow), black_box(1.0)).expect("rates"))
     });
+    // The fixed ξ-rules behind the presets (docs/parts/bumpy.md), on the same case.
+    for (name, rule) in [
+        ("bumpy/anisotropic/periodic-5", Rule::Periodic { nodes: 5 }),
+        ("bumpy/anisotropic/periodic-6", Rule::Periodic { nodes: 6 }),
+        ("bumpy/anisotropic/periodic-8", Rule::Periodic { nodes: 8 }),
+        (
+            "bumpy/anisotropic/gauss-legendre-6",
+            Rule::GaussLegendre { order: 6 },
+        ),
+        (
+            "bumpy/anisotropic/gauss-legendre-10",
+            Rule::GaussLegendre { order: 10 },
+        ),
+    ] {
+        let bc = BumpyBoundary::with_rule(wall.clone(), 0.9, anisotropic(), rule).expect("valid boundary");
+        c.bench_function(name, |b| {
+            b.iter(|| bc.rates(black_box(&flow), black_box(1.0)).expect("rates"))
+        });
+    }
     let iso =
         BumpyBoundary::new(wall, 0.9, Vibration::isotropic(1.5).expect("valid")).expect("valid boundary");
     c.bench_function("bumpy/isotropic/closed-form", |b| {
@@ -50,6 +71,26 @@ fn bumpy(c: &mut Criterion) {
     c.bench_function("geometry/cap-functions", |b| {
         b.iter(|| cap.functions(black_box(0.37)).expect("valid"))
     });
+}
+
+/// `Cap::functions` in each regime of its automatic method (θ = 0.9): Gauss–Legendre in x at
+/// small |R|, the closed forms at large R > 0, Gauss–Legendre in the angle as R → −1 (the
+/// midpoints of the R-ranges of the former `#[ignore]`d timing loop).
+fn cap_functions(c: &mut Criterion) {
+    use geometry::special::Method;
+    let cap = Cap::new(0.9).expect("valid cap");
+    for (name, r, method) in [
+        ("geometry/cap-functions/small-R", 0.15, Method::LegendreX),
+        ("geometry/cap-functions/large-R", 25.0, Method::Closed),
+        (
+            "geometry/cap-functions/R-near-minus-1",
+            -0.8,
+            Method::LegendreAngle,
+        ),
+    ] {
+        assert_eq!(cap.auto_method(r), method, "{name}");
+        c.bench_function(name, |b| b.iter(|| cap.functions(black_box(r)).expect("valid")));
+    }
 }
 
 fn sieve(c: &mut Criterion) {
@@ -170,5 +211,5 @@ fn phi_integral(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, bumpy, sieve, monosized, phi_integral);
+criterion_group!(benches, bumpy, cap_functions, sieve, monosized, phi_integral);
 criterion_main!(benches);

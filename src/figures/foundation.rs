@@ -1,7 +1,7 @@
 //! Foundation figures: reference tables of the cap functions and transfer rates, and the
 //! bumpy-wall energy supply and dissipation against bumpiness.
 
-use super::{Figure, FigureError, PlotSpec, Table};
+use super::{Compute, Figure, FigureError, PlotSpec, Table};
 use boundary::FlowState;
 use boundary::bumpy::BumpyBoundary;
 use boundary::reference;
@@ -18,7 +18,7 @@ pub(super) fn figures() -> Vec<Figure> {
             group: "foundation",
             caption: "Cap functions I, J, K, H, X, Y (eqs. (3.20)-(3.22), (3.27), (3.28), (3.32) corrected) \
                   and the coefficients of the tensor T (3.25), on a grid of R and theta.",
-            compute: cap_functions,
+            compute: Compute::Single(cap_functions),
             check: check_cap_functions,
         },
         Figure {
@@ -27,7 +27,7 @@ pub(super) fn figures() -> Vec<Figure> {
             caption: "Bumpy wall: energy supply F (3.30) and dissipation D (3.31) against the bumpiness theta \
                   for normal (V_n^2 = 3), tangential (V_t^2 = 3) and isotropic vibration; alpha = 1, \
                   w^2 = 1, nu = 0.3, lambda = 1, e_w = 0.9, no slip. Per unit rho_p (sigma g)^{3/2}.",
-            compute: bumpy_fd_vs_theta,
+            compute: Compute::Single(bumpy_fd_vs_theta),
             check: check_bumpy_fd_vs_theta,
         },
         Figure {
@@ -37,7 +37,7 @@ pub(super) fn figures() -> Vec<Figure> {
                   for a mesh it can pass, one it cannot (S_tau < sigma < S_t) and one finer than it in both \
                   directions, under no, isotropic, vertical and anisotropic vibration. Eqs. (5.20), (5.27), \
                   (5.30)-(5.39), (5.44), (5.49)-(5.51) as corrected, normalised by the defining integral (5.18).",
-            compute: sieve_rates,
+            compute: Compute::Single(sieve_rates),
             check: check_sieve_rates,
         },
     ]

@@ -27,7 +27,7 @@
 //! `profiles`).
 
 mod ch4;
-mod single;
+mod foundation;
 
 pub use crate::plot::PlotSpec;
 use std::fmt::Write as _;
@@ -224,7 +224,7 @@ impl Figure {
 
 /// Every figure, in order.
 pub fn registry() -> Vec<Figure> {
-    let mut figures = single::figures();
+    let mut figures = foundation::figures();
     figures.extend(ch4::figures());
     figures
 }

@@ -20,6 +20,9 @@
 //! [`Rule`] names a choice and [`Quadrature`] is a prepared, reusable rule. [`Rule::preset`]
 //! names Gauss–Legendre/adaptive rules usable on any smooth integrand; the bumpy wall's
 //! ξ-presets (periodic rule) are `boundary::bumpy::xi_rule`.
+//!
+//! For the brute-force references, [`measure_where`] measures the set where a predicate holds
+//! (a scan with [`bisect`] at every change of state).
 
 use crate::GeometryError;
 
@@ -448,6 +451,50 @@ impl Default for Quadrature {
     fn default() -> Self {
         Quadrature::preset(Preset::Default)
     }
+}
+
+/// Halves the bracket `[lo, hi]` of a change of state `steps` times: `keeps_lo(m)` says
+/// whether the midpoint `m` is in the state of `lo` (it becomes `lo`) or not (it becomes `hi`).
+/// Returns the final bracket; `steps` bounds the work.
+pub fn bisect(mut lo: f64, mut hi: f64, steps: usize, mut keeps_lo: impl FnMut(f64) -> bool) -> (f64, f64) {
+    for _ in 0..steps {
+        let m = 0.5 * (lo + hi);
+        if keeps_lo(m) {
+            lo = m;
+        } else {
+            hi = m;
+        }
+    }
+    (lo, hi)
+}
+
+/// Measure of {x ∈ [a, b] : pred(x)}: `pred` is sampled at `n + 1` equidistant points and every
+/// change of state between two samples is located by `steps` bisections ([`bisect`]; the
+/// crossing is the midpoint of the final bracket). A set that starts and ends between two
+/// samples is missed, so `n` must resolve the narrowest gap or piece. Cost: `n + 1` calls plus
+/// `steps` per change.
+pub fn measure_where(mut pred: impl FnMut(f64) -> bool, a: f64, b: f64, n: usize, steps: usize) -> f64 {
+    let h = (b - a) / n as f64;
+    let mut total = 0.0;
+    let mut x0 = a;
+    let mut p0 = pred(a);
+    for k in 1..=n {
+        // The last sample is b itself, not a + n·h (which may round past it).
+        let x1 = if k == n { b } else { a + h * k as f64 };
+        let p1 = pred(x1);
+        if p0 == p1 {
+            if p0 {
+                total += x1 - x0;
+            }
+        } else {
+            let (lo, hi) = bisect(x0, x1, steps, |m| pred(m) == p0);
+            let xs = 0.5 * (lo + hi);
+            total += if p0 { xs - x0 } else { x1 - xs };
+        }
+        x0 = x1;
+        p0 = p1;
+    }
+    total
 }
 
 #[cfg(test)]

@@ -350,38 +350,19 @@ impl Cap {
     }
 
     fn legendre_x(&self, r: f64) -> CapFunctions {
-        let (mut s0, mut sq2, mut sd, mut sy, mut sq3, mut sk, mut sh, mut s30) =
-            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        let mut sums = CapSums::default();
         let onepr = 1.0 + r;
         for n in 0..N {
             let (x, x2, omx2, w) = (self.gx[n], self.gx2[n], self.gomx2[n], self.gw[n]);
             // 1 + R x² without cancellation for R → −1.
             let w2 = if r < 0.0 { onepr - r * omx2 } else { 1.0 + r * x2 };
             let s = w2.sqrt();
-            let ws = w * s;
-            s0 += ws;
-            sq2 += ws * x2;
-            sd += ws * omx2;
-            sy += ws * x * omx2;
-            sq3 += ws * x * x2;
-            // 3 − 4(1 + R x²) = −1 − 4R x²; 8 s³ − 3/s.
-            sk += ws * (-1.0 - 4.0 * r * x2);
-            sh += w * (8.0 * w2 * s - 3.0 / s);
-            s30 += ws * w2;
+            sums.add(w * s, x, x2, omx2, w2, r);
+            // 8 s³ − 3/s.
+            sums.sh += w * (8.0 * w2 * s - 3.0 / s);
         }
         let i = Prim::new(self, r).i();
-        CapFunctions {
-            i,
-            j: -2.0 * s0,
-            k: sk,
-            h: sh,
-            x: -2.0 * sq3,
-            y: 2.0 * sy,
-            t_tan: 2.0 * sd,
-            t_norm: 2.0 * sq2,
-            k_scale: 3.0 * s0 + 4.0 * s30,
-            h_scale: 8.0 * s30 + 3.0 * i,
-        }
+        sums.finish(1.0, i)
     }
 
     fn legendre_angle(&self, r: f64) -> CapFunctions {
@@ -390,8 +371,7 @@ impl Cap {
         let (a, kap) = (p.a, p.kappa);
         let aok = a / kap;
         let neg = r < 0.0;
-        let (mut s0, mut sq2, mut sd, mut sy, mut sq3, mut sk, mut sh, mut s30) =
-            (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+        let mut sums = CapSums::default();
         for n in 0..N {
             let (xi, w) = gl16(n);
             let y = 0.5 * delta * (1.0 + xi);
@@ -410,30 +390,11 @@ impl Cap {
             let omx2 = omx * (2.0 - omx);
             let w2 = s * s;
             // dx = s dt/√|R|; the common 1/√|R| is applied below.
-            let ws = w * w2;
-            s0 += ws;
-            sq2 += ws * x2;
-            sd += ws * omx2;
-            sy += ws * x * omx2;
-            sq3 += ws * x * x2;
-            sk += ws * (-1.0 - 4.0 * r * x2);
-            sh += w * (8.0 * w2 * w2 - 3.0);
-            s30 += ws * w2;
+            sums.add(w * w2, x, x2, omx2, w2, r);
+            sums.sh += w * (8.0 * w2 * w2 - 3.0);
         }
-        let f = 0.5 * delta / kap;
         let i = delta / kap;
-        CapFunctions {
-            i,
-            j: -2.0 * f * s0,
-            k: f * sk,
-            h: f * sh,
-            x: -2.0 * f * sq3,
-            y: 2.0 * f * sy,
-            t_tan: 2.0 * f * sd,
-            t_norm: 2.0 * f * sq2,
-            k_scale: f * (3.0 * s0 + 4.0 * s30),
-            h_scale: 8.0 * f * s30 + 3.0 * i,
-        }
+        sums.finish(0.5 * delta / kap, i)
     }
 
     /// Q(p, m) = ∫_c^1 (1 + R x²)^p x^m dx, eq. (3.19) ff., by adaptive Gauss–Kronrod
@@ -574,6 +535,54 @@ impl Prim {
             self.i0 * g
         } else {
             self.delta() / self.kappa
+        }
+    }
+}
+
+/// The 16-point sums of the cap integrands shared by `Cap::legendre_x` and
+/// `Cap::legendre_angle` (the rules differ in their nodes and weights, not in the integrands);
+/// `sh`, whose integrand differs between the two substitutions, is added by the caller.
+#[derive(Default)]
+struct CapSums {
+    s0: f64,
+    sq2: f64,
+    sd: f64,
+    sy: f64,
+    sq3: f64,
+    sk: f64,
+    sh: f64,
+    s30: f64,
+}
+
+impl CapSums {
+    /// Adds one node: `ws` the weight times the integrand's common factor, `w2` = 1 + R x².
+    #[inline]
+    fn add(&mut self, ws: f64, x: f64, x2: f64, omx2: f64, w2: f64, r: f64) {
+        self.s0 += ws;
+        self.sq2 += ws * x2;
+        self.sd += ws * omx2;
+        self.sy += ws * x * omx2;
+        self.sq3 += ws * x * x2;
+        // 3 − 4(1 + R x²) = −1 − 4R x².
+        self.sk += ws * (-1.0 - 4.0 * r * x2);
+        self.s30 += ws * w2;
+    }
+
+    /// The functions from the sums times the rule's Jacobian `f` (1 for the rule in x), with
+    /// I computed apart.
+    #[inline]
+    fn finish(&self, f: f64, i: f64) -> CapFunctions {
+        CapFunctions {
+            i,
+            j: -2.0 * f * self.s0,
+            k: f * self.sk,
+            h: f * self.sh,
+            x: -2.0 * f * self.sq3,
+            y: 2.0 * f * self.sy,
+            t_tan: 2.0 * f * self.sd,
+            t_norm: 2.0 * f * self.sq2,
+            k_scale: f * (3.0 * self.s0 + 4.0 * self.s30),
+            h_scale: 8.0 * f * self.s30 + 3.0 * i,
         }
     }
 }

@@ -960,9 +960,6 @@ mod tests {
         for (name, cases) in &sets {
             let exact: Vec<_> = cases.iter().map(reference).collect();
             println!("{name} ({} cases)", cases.len());
-            if name == &"grid" {
-                time_rules();
-            }
             println!("| N | periodic | Gauss-Legendre |");
             for n in [3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 14, 16, 24, 32, 64] {
                 let p = worst(cases, &exact, Rule::Periodic { nodes: n });
@@ -1005,49 +1002,6 @@ mod tests {
                 }
                 println!("N={n}: worst {:.1e} at {}", w.0, w.1);
             }
-        }
-    }
-
-    /// Rough per-evaluation cost (the benchmark case of `benches/rates.rs`); noisy under load.
-    fn time_rules() {
-        let wall = BumpyWall::from_theta(PI / 6.0).unwrap();
-        let vib = Vibration::from_statistics(VibrationStats {
-            alpha: 1.5,
-            vt2: 1.8,
-            vn2: 0.8,
-            vtau2: 0.4,
-            b12: 0.2,
-            b13: 0.0,
-            b23: 0.0,
-        })
-        .unwrap();
-        let flow = FlowState {
-            nu: 0.3,
-            temperature: 0.9,
-            slip: [0.05, 0.0, 0.0],
-            grad_u: Some([[0.0, 0.1, 0.0], [0.0; 3], [0.0; 3]]),
-        };
-        let rules = [
-            Rule::Periodic { nodes: 5 },
-            Rule::Periodic { nodes: 6 },
-            Rule::Periodic { nodes: 8 },
-            Rule::GaussLegendre { order: 6 },
-            Rule::GaussLegendre { order: 10 },
-        ];
-        for rule in rules {
-            let bc = BumpyBoundary::with_rule(wall.clone(), 0.9, vib, rule).unwrap();
-            let n = 200_000;
-            let mut best = f64::INFINITY;
-            for _ in 0..5 {
-                let t0 = std::time::Instant::now();
-                let mut acc = 0.0;
-                for _ in 0..n / 5 {
-                    acc += bc.rates(std::hint::black_box(&flow), 1.0).unwrap().f;
-                }
-                std::hint::black_box(acc);
-                best = best.min(t0.elapsed().as_secs_f64() / (n / 5) as f64 * 1e9);
-            }
-            println!("timing {rule:?}: {best:.0} ns per rates()");
         }
     }
 }

@@ -57,36 +57,10 @@ pub fn contact_accessible(s_t: f64, s_tau: f64, sigma: f64, family: Fibre, posit
     true
 }
 
-/// Measure of {x ∈ [a, b] : pred(x)} by a scan of `n` steps and bisection of every change.
+/// Measure of {x ∈ [a, b] : pred(x)} by a scan of `n` steps and [`BISECT`] bisections of
+/// every change ([`quad::measure_where`]).
 fn measure(pred: impl Fn(f64) -> bool, a: f64, b: f64, n: usize) -> f64 {
-    let h = (b - a) / n as f64;
-    let mut total = 0.0;
-    let mut x0 = a;
-    let mut p0 = pred(a);
-    for k in 1..=n {
-        let x1 = if k == n { b } else { a + h * k as f64 };
-        let p1 = pred(x1);
-        if p0 == p1 {
-            if p0 {
-                total += x1 - x0;
-            }
-        } else {
-            let (mut lo, mut hi) = (x0, x1);
-            for _ in 0..BISECT {
-                let m = 0.5 * (lo + hi);
-                if pred(m) == p0 {
-                    lo = m;
-                } else {
-                    hi = m;
-                }
-            }
-            let xs = 0.5 * (lo + hi);
-            total += if p0 { xs - x0 } else { x1 - xs };
-        }
-        x0 = x1;
-        p0 = p1;
-    }
-    total
+    quad::measure_where(pred, a, b, n, BISECT)
 }
 
 /// Accessible length along one fibre of `family` within one cell at contact angle `phi`.
@@ -122,18 +96,7 @@ fn phi_edge(s_t: f64, s_tau: f64, sigma: f64, family: Fibre, sign: f64) -> f64 {
     }
     match first_false_after {
         None => top,
-        Some(hi0) => {
-            let (mut lo, mut hi) = (last_true, hi0);
-            for _ in 0..BISECT {
-                let m = 0.5 * (lo + hi);
-                if open(m) {
-                    lo = m;
-                } else {
-                    hi = m;
-                }
-            }
-            lo
-        }
+        Some(hi0) => quad::bisect(last_true, hi0, BISECT, open).0,
     }
 }
 
@@ -157,15 +120,7 @@ pub fn open_area_fraction(s_t: f64, s_tau: f64, sigma: f64) -> f64 {
         if l0 == l1 {
             total += l0 * (x1 - x0);
         } else {
-            let (mut lo, mut hi) = (x0, x1);
-            for _ in 0..BISECT {
-                let m = 0.5 * (lo + hi);
-                if inner(m) == l0 {
-                    lo = m;
-                } else {
-                    hi = m;
-                }
-            }
+            let (lo, hi) = quad::bisect(x0, x1, BISECT, |m| inner(m) == l0);
             let xs = 0.5 * (lo + hi);
             total += l0 * (xs - x0) + l1 * (x1 - xs);
         }

@@ -59,7 +59,7 @@ fn exact_regime_is_exact() {
 /// Observed orders of the neglected terms (ε = 0.08 and 0.04): second order or higher, except
 /// where a component is exact (deviation at round-off, order meaningless).
 #[test]
-#[ignore = "about 20 s; run by cargo xtask verify"]
+#[ignore = "about 20 s; run with --ignored"]
 fn neglected_terms_are_second_order() {
     for o in neglect_orders().unwrap() {
         println!(
@@ -75,7 +75,7 @@ fn neglected_terms_are_second_order() {
 
 /// The full grid of `docs/parts/bumpy.md`.
 #[test]
-#[ignore = "about a minute; run by cargo xtask verify"]
+#[ignore = "about a minute; run with --ignored (xtask verify tabulates these rows, unasserted)"]
 fn full_grid() {
     let mut worst: std::collections::BTreeMap<&str, (f64, f64, String)> = Default::default();
     for c in grid_cases() {

@@ -173,9 +173,10 @@ fn fast_grid() {
     }
 }
 
-/// Full grid, for `cargo xtask verify`: prints the largest deviation per rate.
+/// The full grid of `cargo xtask verify` (the rows it tabulates), here with the assertions:
+/// prints the largest deviation per rate.
 #[test]
-#[ignore]
+#[ignore = "full verification grid; run with --ignored --nocapture"]
 fn full_grid() {
     let rows = boundary::reference::sieve::verification_rows(true).unwrap();
     let mut worst: Vec<(&str, f64, String)> = Vec::new();

@@ -1,11 +1,12 @@
 //! Brute-force references for the sieve geometry, built only on the geometric predicate
-//! [`SpeciesMesh::accessible`] (never on the App. 1 formulas), for tests and
-//! `cargo xtask verify`: the cell integral of (A1.12) by located boundaries and adaptive
-//! quadrature, and seeded Monte Carlo of (A1.12) and of the open area of (5.19)–(5.20).
+//! [`SpeciesMesh::accessible`] (never on the App. 1 formulas), for the tests (`cargo xtask
+//! verify` uses `boundary::reference` instead): the cell integral of (A1.12) by located
+//! boundaries and adaptive quadrature, and seeded Monte Carlo of (A1.12) and of the open area
+//! of (5.19)–(5.20).
 
 use super::{Fibre, SpeciesMesh};
 use crate::GeometryError;
-use crate::quad::{Estimate, GaussLegendre, adaptive};
+use crate::quad::{Estimate, GaussLegendre, adaptive, measure_where};
 use std::f64::consts::{FRAC_PI_2, PI};
 
 /// A Monte Carlo mean with its standard error.
@@ -65,34 +66,15 @@ pub fn accessible_length(
 }
 
 fn length_unchecked(sp: &SpeciesMesh, family: Fibre, phi: f64, cells: usize) -> f64 {
+    // The last sample is u = S_a, the next crossing (same state as u = 0 by periodicity).
     let s_a = sp.mesh().along_spacing(family);
-    let h = s_a / cells as f64;
-    let mut total = 0.0;
-    let mut lo = 0.0;
-    let mut in_lo = sp.accessible(family, lo, phi);
-    for k in 1..=cells {
-        // The last point is u = S_a, the next crossing (same state as u = 0 by periodicity).
-        let hi = if k == cells { s_a } else { k as f64 * h };
-        let in_hi = sp.accessible(family, hi, phi);
-        if in_lo && in_hi {
-            total += hi - lo;
-        } else if in_lo != in_hi {
-            let (mut a, mut b) = (lo, hi);
-            for _ in 0..64 {
-                let m = 0.5 * (a + b);
-                if sp.accessible(family, m, phi) == in_lo {
-                    a = m;
-                } else {
-                    b = m;
-                }
-            }
-            let x = 0.5 * (a + b);
-            total += if in_lo { x - lo } else { hi - x };
-        }
-        lo = hi;
-        in_lo = in_hi;
-    }
-    total
+    measure_where(|u| sp.accessible(family, u, phi), 0.0, s_a, cells, 64)
+}
+
+/// The (5.18) normalisation σ/(2 S_t S_τ) of the cell integral (A1.12).
+fn normalisation(species: &SpeciesMesh) -> f64 {
+    let mesh = species.mesh();
+    species.sigma() / (2.0 * mesh.s_t()) / mesh.s_tau()
 }
 
 /// Number of fixed φ-panels the reference integration starts from (so that narrow
@@ -112,8 +94,7 @@ pub fn contact_measure_by_geometry<F: FnMut(f64) -> f64>(
     cells: usize,
 ) -> Result<Estimate, GeometryError> {
     check_count("cells", cells)?;
-    let mesh = species.mesh();
-    let pre = species.sigma() / (2.0 * mesh.s_t()) / mesh.s_tau();
+    let pre = normalisation(species);
     let mut g = |phi: f64| f(phi) * length_unchecked(species, family, phi, cells);
     let h = PI / PANELS as f64;
     let edge = |k: usize| -FRAC_PI_2 + h * k as f64;
@@ -148,9 +129,8 @@ pub fn contact_measure_by_mc<F: FnMut(f64) -> f64>(
     seed: u64,
 ) -> Result<McEstimate, GeometryError> {
     check_count("samples", samples)?;
-    let mesh = species.mesh();
-    let s_a = mesh.along_spacing(family);
-    let scale = species.sigma() / (2.0 * mesh.s_t()) / mesh.s_tau() * s_a * PI;
+    let s_a = species.mesh().along_spacing(family);
+    let scale = normalisation(species) * s_a * PI;
     let mut rng = SplitMix64(seed);
     let (mut sum, mut sum2) = (0.0, 0.0);
     for _ in 0..samples {

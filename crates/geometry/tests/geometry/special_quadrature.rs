@@ -101,27 +101,3 @@ fn i_is_continuous_across_r_zero() {
         }
     }
 }
-
-/// Rough timing of `Cap::functions` (run with `--ignored --nocapture`; benches are the
-/// lead's). Not an assertion.
-#[test]
-#[ignore]
-fn timing_functions() {
-    let cap = Cap::new(0.9).unwrap();
-    for (name, lo, hi) in [
-        ("small |R|", -0.3, 0.3),
-        ("large R>0", 1.0, 50.0),
-        ("R→−1", -0.999, -0.6),
-    ] {
-        let n = 200_000;
-        let t = std::time::Instant::now();
-        let mut acc = 0.0;
-        for k in 0..n {
-            let r = lo + (hi - lo) * (k as f64 + 0.5) / n as f64;
-            let f = cap.functions(std::hint::black_box(r)).unwrap();
-            acc += f.i + f.j + f.k + f.h + f.x + f.y + f.t_tan + f.t_norm;
-        }
-        let ns = t.elapsed().as_nanos() as f64 / n as f64;
-        println!("{name:10}: {ns:.0} ns per call (checksum {acc:.3})");
-    }
-}

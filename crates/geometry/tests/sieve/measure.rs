@@ -31,7 +31,7 @@ fn reduced_integral_matches_brute_force_cell_integral() {
 }
 
 #[test]
-#[ignore = "all integrands, finer position scan; run by cargo xtask verify"]
+#[ignore = "all integrands, finer position scan; run with --ignored"]
 fn reduced_integral_matches_brute_force_all_integrands() {
     brute_force_check(&[0, 1, 2, 3, 4, 5], 256);
 }
@@ -216,7 +216,7 @@ fn open_area_fraction_by_monte_carlo() {
 }
 
 #[test]
-#[ignore = "heavy Monte Carlo, run by cargo xtask verify"]
+#[ignore = "heavy Monte Carlo; run with --ignored"]
 fn reduced_integral_matches_monte_carlo_heavy() {
     let q = Quadrature::preset(Preset::Accurate);
     for (i, c) in CASES.iter().enumerate() {

@@ -57,7 +57,7 @@ fn predicate_matches_appendix_1_limits_on_grid() {
 }
 
 #[test]
-#[ignore = "dense grid, run by cargo xtask verify"]
+#[ignore = "dense grid; run with --ignored"]
 fn predicate_matches_appendix_1_limits_dense() {
     for c in CASES {
         let sp = species(c);

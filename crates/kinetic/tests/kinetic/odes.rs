@@ -9,6 +9,54 @@ use crate::common::{EPS, central, e_ref, f_ref, g_ref, m_ref};
 
 const SQRT_PI: f64 = 1.772_453_850_905_516;
 
+/// Tally of a corrected equation (error against the re-derivation, within `tol`) and of its
+/// printed sign (gap to the re-derivation, which must be many tolerances).
+#[derive(Debug, Clone, Copy)]
+struct SignCheck {
+    worst: f64,
+    max_abs: f64,
+    min_gap_abs: f64,
+    min_printed_gap: f64,
+}
+
+impl Default for SignCheck {
+    fn default() -> Self {
+        SignCheck {
+            worst: 0.0,
+            max_abs: 0.0,
+            min_gap_abs: f64::INFINITY,
+            min_printed_gap: f64::INFINITY,
+        }
+    }
+}
+
+impl SignCheck {
+    /// Records one state: `err` of the corrected form, `gap` of the printed form, `tol`.
+    fn record(&mut self, err: f64, gap: f64, tol: f64) {
+        self.worst = self.worst.max(err / tol);
+        self.max_abs = self.max_abs.max(err);
+        self.min_gap_abs = self.min_gap_abs.min(gap);
+        self.min_printed_gap = self.min_printed_gap.min(gap / tol);
+    }
+
+    /// The printed sign misses by more than 1e3 tolerances at every state; prints the tally.
+    fn assert_printed_distinguishable(&self, eq: &str) {
+        let SignCheck {
+            worst,
+            max_abs,
+            min_gap_abs,
+            min_printed_gap,
+        } = *self;
+        assert!(
+            min_printed_gap > 1e3,
+            "{eq}: printed sign not distinguishable: {min_printed_gap}"
+        );
+        eprintln!(
+            "{eq}: corrected largest |err|/tol = {worst:.3}; printed smallest |err|/tol = {min_printed_gap:.3e}; largest |err| = {max_abs:.2e}, printed smallest |err| = {min_gap_abs:.2e}"
+        );
+    }
+}
+
 /// Incline flow, Chapter 4 (σg/a² = 1). State (ν, w, q) plus the shear stress S.
 /// Only (4.2)–(4.7) are used:
 ///   P = 4νG𝔽w² (4.4),  w' = q𝔽√π/(2𝓜P) (4.6),  u' = 5𝔽wS√π/(2EP) (4.5),
@@ -22,9 +70,7 @@ fn eq_4_9_rederived_chi2_enters_with_plus() {
         let wp = q * f_ref(nu, nu_m) * SQRT_PI / (2.0 * m_ref(nu, nu_m) * p_of(nu, w));
         wp / w
     };
-    let mut worst = 0.0_f64;
-    let mut min_printed_gap = f64::INFINITY;
-    let (mut max_abs, mut min_gap_abs) = (0.0_f64, f64::INFINITY);
+    let mut tally = SignCheck::default();
     let mut max_dnu_dev = 0.0_f64;
     for nu in [0.05, 0.2, 0.4, 0.55, 0.62] {
         for w in [0.5, 1.3] {
@@ -75,10 +121,7 @@ fn eq_4_9_rederived_chi2_enters_with_plus() {
                                 "(4.9) corrected at nu={nu} w={w} H={big_h} r={ratio} cos={cos_phi} e={e}: {lib} vs FD {} (err {err:e} tol {tol:e})",
                                 fd.d
                             );
-                            worst = worst.max(err / tol);
-                            max_abs = max_abs.max(err);
-                            min_gap_abs = min_gap_abs.min((printed - fd.d).abs());
-                            min_printed_gap = min_printed_gap.min((printed - fd.d).abs() / tol);
+                            tally.record(err, (printed - fd.d).abs(), tol);
                         }
                     }
                 }
@@ -86,13 +129,8 @@ fn eq_4_9_rederived_chi2_enters_with_plus() {
         }
     }
     // As printed (−χ²) the equation misses by 2|χ²|, many tolerances away at every state.
-    assert!(
-        min_printed_gap > 1e3,
-        "printed sign not distinguishable: {min_printed_gap}"
-    );
-    eprintln!(
-        "(4.9): corrected largest |err|/tol = {worst:.3}; printed smallest |err|/tol = {min_printed_gap:.3e}; largest |err| = {max_abs:.2e}, printed smallest |err| = {min_gap_abs:.2e}; (4.12) largest rel dev = {max_dnu_dev:.2e}"
-    );
+    tally.assert_printed_distinguishable("(4.9)");
+    eprintln!("(4.9): (4.12) largest rel dev = {max_dnu_dev:.2e}");
 }
 
 /// Sieve, Chapter 6 quasi-steady state (φ = 0, no shear). State (ν, 𝒯, Q); only
@@ -102,9 +140,7 @@ fn eq_4_9_rederived_chi2_enters_with_plus() {
 fn eq_6_29_rederived_dissipation_enters_with_plus() {
     let e = 0.9;
     let er = Restitution::new(e).unwrap();
-    let mut worst = 0.0_f64;
-    let mut min_printed_gap = f64::INFINITY;
-    let (mut max_abs, mut min_gap_abs) = (0.0_f64, f64::INFINITY);
+    let mut tally = SignCheck::default();
     for &nu_m in &[0.65, 0.9] {
         let cl = JenkinsRichman::new(nu_m).unwrap();
         let k_of = |nu: f64, t: f64| 4.0 * nu * g_ref(nu, nu_m) * m_ref(nu, nu_m) * t.sqrt() / SQRT_PI;
@@ -147,21 +183,12 @@ fn eq_6_29_rederived_dissipation_enters_with_plus() {
                         "(6.29) corrected at nu={nu} T={temp} H={big_h}: {lib} vs FD {} (err {err:e} tol {tol:e})",
                         fd.d
                     );
-                    worst = worst.max(err / tol);
-                    max_abs = max_abs.max(err);
-                    min_gap_abs = min_gap_abs.min((printed - fd.d).abs());
-                    min_printed_gap = min_printed_gap.min((printed - fd.d).abs() / tol);
+                    tally.record(err, (printed - fd.d).abs(), tol);
                 }
             }
         }
     }
-    assert!(
-        min_printed_gap > 1e3,
-        "printed sign not distinguishable: {min_printed_gap}"
-    );
-    eprintln!(
-        "(6.29): corrected largest |err|/tol = {worst:.3}; printed smallest |err|/tol = {min_printed_gap:.3e}; largest |err| = {max_abs:.2e}, printed smallest |err| = {min_gap_abs:.2e}"
-    );
+    tally.assert_printed_distinguishable("(6.29)");
 }
 
 /// `column_slopes` and `core_slopes` are the separate relations fused: identical results on a

@@ -359,20 +359,12 @@ pub fn follow<E, R: FnMut(f64, f64) -> Result<f64, E>>(
     cfg: &ContinuationConfig,
 ) -> Result<Branch<E>, SolveError<E>> {
     cfg.validate().map_err(SolveError::widen)?;
-    check(
-        start.0.is_finite() && start.0 >= cfg.x_range.0 && start.0 <= cfg.x_range.1,
-        "start.0",
-        start.0,
-        "finite, inside x_range",
-    )
-    .map_err(SolveError::widen)?;
-    check(
-        start.1.is_finite() && start.1 >= cfg.p_range.0 && start.1 <= cfg.p_range.1,
-        "start.1",
-        start.1,
-        "finite, inside p_range",
-    )
-    .map_err(SolveError::widen)?;
+    // Each start coordinate must be finite and inside its range (NaN fails both comparisons).
+    let check_start = |v: f64, (lo, hi): (f64, f64), name: &'static str, range: &'static str| {
+        check(v.is_finite() && v >= lo && v <= hi, name, v, range).map_err(SolveError::widen::<E>)
+    };
+    check_start(start.0, cfg.x_range, "start.0", "finite, inside x_range")?;
+    check_start(start.1, cfg.p_range, "start.1", "finite, inside p_range")?;
     let mut w = Walker {
         r,
         cfg,

@@ -3,7 +3,7 @@
 //! Jacobians, every failure variant, and a seeded property test on near-linear systems.
 
 use proptest::prelude::*;
-use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+use proptest::test_runner::TestRunner;
 use solve::newton::{Const, Differences, DimMin, NewtonConfig, Solution, WithJacobian, solve, solve_warm};
 use solve::root::{RootConfig, find_root};
 use solve::{Preset, SolveError};
@@ -650,14 +650,7 @@ fn exact_start_and_f_tol() {
 }
 
 fn runner(cases: u32) -> TestRunner {
-    TestRunner::new_with_rng(
-        Config {
-            cases,
-            failure_persistence: None,
-            ..Config::default()
-        },
-        TestRng::from_seed(RngAlgorithm::ChaCha, &[23u8; 32]),
-    )
+    crate::props::seeded_runner(cases, 23)
 }
 
 /// F(x) = A x − b + ε·sin(x) with A diagonally dominant: |a_ii| ∈ [1.5, 3], |a_ij| ≤ 0.3,

@@ -29,13 +29,19 @@ fn special() -> impl Strategy<Value = f64> {
 }
 
 fn runner(cases: u32) -> TestRunner {
+    seeded_runner(cases, 11)
+}
+
+/// A reproducible proptest runner: `cases` cases from the ChaCha seed `[seed; 32]`, nothing
+/// persisted (shared with the Newton properties).
+pub(crate) fn seeded_runner(cases: u32, seed: u8) -> TestRunner {
     TestRunner::new_with_rng(
         Config {
             cases,
             failure_persistence: None,
             ..Config::default()
         },
-        TestRng::from_seed(RngAlgorithm::ChaCha, &[11u8; 32]),
+        TestRng::from_seed(RngAlgorithm::ChaCha, &[seed; 32]),
     )
 }
 
