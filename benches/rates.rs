@@ -73,20 +73,25 @@ fn bumpy(c: &mut Criterion) {
     });
 }
 
-/// `Cap::functions` in each regime of its automatic method (θ = 0.9): Gauss–Legendre in x at
-/// small |R|, the closed forms at large R > 0, Gauss–Legendre in the angle as R → −1 (the
-/// midpoints of the R-ranges of the former `#[ignore]`d timing loop).
+/// `Cap::functions` by the method its automatic choice takes (θ = 0.9): Gauss–Legendre in x at
+/// small and at large R > 0, Gauss–Legendre in the angle and the closed forms as R → −1 (the
+/// R-ranges of the former `#[ignore]`d timing loop). The bench asserts the method.
 fn cap_functions(c: &mut Criterion) {
     use geometry::special::Method;
     let cap = Cap::new(0.9).expect("valid cap");
     for (name, r, method) in [
-        ("geometry/cap-functions/small-R", 0.15, Method::LegendreX),
-        ("geometry/cap-functions/large-R", 25.0, Method::Closed),
         (
-            "geometry/cap-functions/R-near-minus-1",
+            "geometry/cap-functions/legendre-x/R=0.15",
+            0.15,
+            Method::LegendreX,
+        ),
+        ("geometry/cap-functions/legendre-x/R=25", 25.0, Method::LegendreX),
+        (
+            "geometry/cap-functions/legendre-angle/R=-0.8",
             -0.8,
             Method::LegendreAngle,
         ),
+        ("geometry/cap-functions/closed/R=-0.95", -0.95, Method::Closed),
     ] {
         assert_eq!(cap.auto_method(r), method, "{name}");
         c.bench_function(name, |b| b.iter(|| cap.functions(black_box(r)).expect("valid")));
