@@ -198,6 +198,7 @@ pub fn run_scene(scene: &Scene) -> Result<RunReport, CliError> {
 /// What a user can do when a scene has no steady flow in the range searched: on an incline,
 /// the steady range in φ at the scene's hold-up ([`incline::range::steady_range`]).
 fn no_flow_hint(model: &Model, e: &InclineError) -> Option<String> {
+    use incline::range::{EndKind, RangeConfig, RangeError, steady_range};
     let InclineError::NoSteadyState { phi_deg, .. } = *e else {
         return None;
     };
@@ -207,26 +208,43 @@ fn no_flow_hint(model: &Model, e: &InclineError) -> Option<String> {
                 .into(),
         );
     }
-    let step = incline::range::GRID_STEP_DEG;
-    let tol = incline::range::TOLERANCE_DEG;
-    Some(match incline::range::steady_range(model, phi_deg) {
-        Some(r) if (r.lo..=r.hi).contains(&phi_deg) => format!(
-            "Flows at neighbouring inclinations exist (steady range at this hold-up about [{:.2}, {:.2}] deg, walking from phi in {step} deg steps and bisecting to {tol} deg); widen solver.w_top_min / solver.w_top_max or raise solver.scan_points.",
-            r.lo, r.hi,
+    let cfg = RangeConfig::default();
+    let step = cfg.grid_step_deg;
+    // The bisection bracket's half-width is at most x_tol·max(1, φ) ≤ x_tol·45.
+    let tol = cfg.edge.x_tol * cfg.phi_max_deg;
+    let open = |end: &incline::range::RangeEnd| {
+        if end.kind == EndKind::GridEnd {
+            " (end of the search)"
+        } else {
+            ""
+        }
+    };
+    Some(match steady_range(model, phi_deg, &cfg) {
+        Ok(r) if (r.lo.phi_deg..=r.hi.phi_deg).contains(&phi_deg) => format!(
+            "Flows at neighbouring inclinations exist (steady range at this hold-up about [{:.2}, {:.2}] deg, walking from phi in {step} deg steps and bisecting to {tol:.3} deg); widen solver.w_top_min / solver.w_top_max or raise solver.scan_points.",
+            r.lo.phi_deg, r.hi.phi_deg,
         ),
-        Some(r) => format!(
-            "phi = {phi_deg} deg is outside the steady range of this scene: at this hold-up steady flows exist for phi in [{:.2}, {:.2}] deg (found walking from phi in {step} deg steps, ends bisected to {tol} deg){}.",
-            r.lo,
-            r.hi,
-            if phi_deg > r.hi {
+        Ok(r) => format!(
+            "phi = {phi_deg} deg is outside the steady range of this scene: at this hold-up steady flows exist for phi in [{:.2}, {:.2}] deg{}{} (found walking from phi in {step} deg steps, ends bisected to {tol:.3} deg){}.",
+            r.lo.phi_deg,
+            r.hi.phi_deg,
+            open(&r.lo),
+            open(&r.hi),
+            if phi_deg > r.hi.phi_deg {
                 "; above it the flow accelerates"
             } else {
                 ""
             }
         ),
-        None => format!(
-            "No inclination on a {step} deg grid over (0, 45] has a steady flow at this hold-up; change the material, base, vibration or flow.m_t."
+        Err(RangeError::NoFlowOnGrid {
+            step_deg,
+            from_deg,
+            to_deg,
+            ..
+        }) => format!(
+            "No inclination on a {step_deg} deg grid over [{from_deg}, {to_deg}] deg has a steady flow at this hold-up; change the material, base, vibration or flow.m_t."
         ),
+        Err(er) => format!("The steady range in phi at this hold-up could not be determined: {er}."),
     })
 }
 

@@ -1,94 +1,921 @@
-//! The steady range in φ of a scene at its hold-up: where a request at an impossible
-//! inclination is told what inclinations would work (a walk of [`Model::solve`] over φ by
-//! cheap updates, [`Model::with_phi`]).
+//! The steady range in φ: where along the inclination steady flows exist, and the physics
+//! searches over φ (§4.5, Figs 4.6, 4.7, 4.16).
+//!
+//! Three forms, one set of mechanics:
+//! * [`steady_range`]: the inclinations at which a scene **at its hold-up** m_t (4.23) has a
+//!   steady flow (what a request at an impossible φ is told; the CLI hint).
+//! * [`dense_limits`]: the four limits of the **cold, dense flows at a fixed free-surface
+//!   temperature** w_top (the prescribed-w_top procedure of §4.5; Figs 4.6, 4.7): φ_exist, the
+//!   smallest φ with a base (a fold of the branch of bases in (ln m, φ), followed by
+//!   [`crate::branch::existence_edge`], the only caller-facing route to it), the hold-up at that
+//!   fold, φ at depth β = 2 (the text's lower curve) and φ_max, where the base depth diverges
+//!   (an asymptote of the branch, not a fold: docs/parts/continuation.md).
+//! * [`sign_change`]: the φ at which a scalar of the unique steady flow changes sign (the zero
+//!   crossings of u_top, ṁ (4.24), u_bottom of Fig. 4.16).
+//!
+//! Shared mechanics: each φ is a cheap update of one model ([`Model::with_phi`], bit-identical
+//! to a rebuild), never a rebuild; a bracketing walk in φ on a grid ([`walk`]); the edge of
+//! existence between a φ with a flow and one without by Brent on the indicator ±1
+//! ([`solve::root::find_root_from`]; on a ±1 indicator Brent's step is always the bisection, so
+//! this is bisection to the root finder's tolerance, `x_tol·max(1, φ)`); scalar roots by Brent
+//! on known bracket values (no solve is spent on the bracket ends). A φ "has no flow" when the
+//! solve reports [`InclineError::NoSteadyState`] or [`InclineError::NoBase`]; any other failure
+//! is an error ([`RangeError::Model`]), not silently "no flow". Every loop is bounded by a
+//! setting; every result records its settings and its cost in solves.
 
-use crate::Model;
-use crate::scene::MAX_PHI_DEG;
+use std::cell::Cell;
 
-/// Grid spacing (degrees) of the walk over (0, 45].
-pub const GRID_STEP_DEG: f64 = 1.0;
-/// Bisection tolerance (degrees) on each end of the range.
-pub const TOLERANCE_DEG: f64 = 0.01;
+use solve::root::{Root, RootConfig, find_root_from};
+use solve::{Preset, SolveError};
 
-/// The inclinations at which the scene, with its hold-up and every other value unchanged,
-/// has a steady flow.
+use crate::branch::{BranchError, FoldKind, PhiBranchConfig, PhiFold, existence_edge};
+use crate::scene::{MAX_PHI_DEG, Target};
+use crate::{InclineError, Model, Scalars, Solution};
+
+/// Why a steady range or a crossing could not be found.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum RangeError {
+    /// A setting or input outside its allowed range.
+    #[error("range setting `{name}` = {value} is outside the allowed range {range}")]
+    OutOfRange {
+        /// The setting.
+        name: &'static str,
+        /// The rejected value.
+        value: f64,
+        /// The allowed range.
+        range: &'static str,
+    },
+    /// The model failed at an inclination other than by having no flow there.
+    #[error("the model at phi = {phi_deg} deg failed: {source}")]
+    Model {
+        /// The inclination (degrees).
+        phi_deg: f64,
+        /// The model's error.
+        #[source]
+        source: InclineError,
+    },
+    /// No point of the search grid has a steady flow.
+    #[error(
+        "no steady flow at any of the {points} points of the {step_deg} deg grid in [{from_deg}, {to_deg}] deg"
+    )]
+    NoFlowOnGrid {
+        /// Grid spacing (degrees).
+        step_deg: f64,
+        /// Points solved.
+        points: usize,
+        /// Lowest φ of the grid (degrees).
+        from_deg: f64,
+        /// Highest φ of the grid (degrees).
+        to_deg: f64,
+    },
+    /// Steady flows up to the end of the search: the range has no upper edge below it.
+    #[error("steady flows up to the end of the search at phi = {phi_deg} deg: no upper edge below it")]
+    OpenAbove {
+        /// The last φ searched (degrees), which has a flow.
+        phi_deg: f64,
+    },
+    /// A root (edge of existence, depth, sign change) did not converge.
+    #[error(
+        "{what}: not converged after {iterations} iterations (bracket [{lo_deg}, {hi_deg}] deg, setting max_iterations)"
+    )]
+    NotConverged {
+        /// What was being located.
+        what: &'static str,
+        /// The initial bracket (degrees).
+        lo_deg: f64,
+        /// The initial bracket (degrees).
+        hi_deg: f64,
+        /// Iterations spent.
+        iterations: usize,
+    },
+    /// A root could not be located on its bracket for another reason (no sign change, a
+    /// non-finite value).
+    #[error("{what} on [{lo_deg}, {hi_deg}] deg: {reason}")]
+    Root {
+        /// What was being located.
+        what: &'static str,
+        /// The bracket (degrees).
+        lo_deg: f64,
+        /// The bracket (degrees).
+        hi_deg: f64,
+        /// The root finder's report.
+        reason: String,
+    },
+    /// The continuation to the lower existence edge failed.
+    #[error("lower existence edge from phi = {start_deg} deg: {source}")]
+    Branch {
+        /// The φ the branch was followed from (degrees).
+        start_deg: f64,
+        /// The continuation's error (boxed: it is large).
+        #[source]
+        source: Box<BranchError>,
+    },
+    /// The first fold of the branch is not the lower edge of the range: not a minimum of φ, or
+    /// not between the last scan point without a flow and the first with one.
+    #[error(
+        "lower edge {fold:?} is not a minimum of phi between the scan points {below_deg} and {above_deg} deg"
+    )]
+    FoldNotBracketed {
+        /// The fold found.
+        fold: PhiFold,
+        /// The scan point below (no flow; 0 if the scan started with a flow).
+        below_deg: f64,
+        /// The first scan point with a flow.
+        above_deg: f64,
+    },
+    /// The §4.5 procedure does not confirm the fold: it should find no base just below it and
+    /// two just above.
+    #[error(
+        "fold at phi = {phi_deg}: {below} bases {probe_deg} deg below (want 0), {above} above (want >= 2)"
+    )]
+    FoldNotConfirmed {
+        /// The fold (degrees).
+        phi_deg: f64,
+        /// The probe offset (degrees).
+        probe_deg: f64,
+        /// Bases found below.
+        below: usize,
+        /// Bases found above.
+        above: usize,
+    },
+    /// No dense flow in the range reaches the depth asked for.
+    #[error("no dense flow of depth beta = {beta} in the range (deepest {deepest})")]
+    NoDepth {
+        /// The depth asked for.
+        beta: f64,
+        /// The largest depth met on the scan.
+        deepest: f64,
+    },
+    /// A φ inside the range (between scan points with dense flows) has none.
+    #[error("no dense flow at phi = {phi_deg} deg inside the range")]
+    NoFlowInside {
+        /// The inclination (degrees).
+        phi_deg: f64,
+    },
+    /// Not exactly one steady flow at φ, so "the" scalar of the flow is undefined there.
+    #[error(
+        "{flows} steady flows at phi = {phi_deg} deg: the scalar of the flow is ambiguous (need exactly 1)"
+    )]
+    NotUnique {
+        /// The inclination (degrees).
+        phi_deg: f64,
+        /// Flows found.
+        flows: usize,
+    },
+    /// The scalar does not change sign on the grid.
+    #[error("the scalar does not change sign on the {points} grid points in [{from_deg}, {to_deg}] deg")]
+    NoSignChange {
+        /// Grid start (degrees).
+        from_deg: f64,
+        /// Grid end (degrees).
+        to_deg: f64,
+        /// Grid points.
+        points: usize,
+    },
+    /// [`dense_limits`] needs a scene with a prescribed free-surface temperature.
+    #[error("the dense limits need a prescribed flow.w_top (the scene prescribes flow.m_t = {m_t})")]
+    NeedsTopTemperature {
+        /// The scene's hold-up.
+        m_t: f64,
+    },
+}
+
+/// The root finder's error on `what`, bracket (lo, hi), as a [`RangeError`]: the system's own
+/// error is passed through.
+fn root_error(what: &'static str, (lo_deg, hi_deg): (f64, f64), e: SolveError<RangeError>) -> RangeError {
+    match e {
+        SolveError::System(inner) => inner,
+        SolveError::NotConverged { iterations, .. } => RangeError::NotConverged {
+            what,
+            lo_deg,
+            hi_deg,
+            iterations,
+        },
+        SolveError::InvalidConfig { name, value, range } => RangeError::OutOfRange { name, value, range },
+        other => RangeError::Root {
+            what,
+            lo_deg,
+            hi_deg,
+            reason: other.to_string(),
+        },
+    }
+}
+
+/// Checks a root setting, naming it.
+fn check_root(name: &'static str, cfg: &RootConfig) -> Result<(), RangeError> {
+    cfg.validate().map_err(|e| match e {
+        SolveError::InvalidConfig { value, range, .. } => RangeError::OutOfRange { name, value, range },
+        _ => RangeError::OutOfRange {
+            name,
+            value: f64::NAN,
+            range: "a valid root-finder setting",
+        },
+    })?;
+    if cfg.max_iterations == 0 {
+        return Err(RangeError::OutOfRange {
+            name,
+            value: 0.0,
+            range: "max_iterations >= 1",
+        });
+    }
+    Ok(())
+}
+
+fn out_of_range(name: &'static str, value: f64, range: &'static str) -> RangeError {
+    RangeError::OutOfRange { name, value, range }
+}
+
+/// What kind of end of a range a limit is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum EndKind {
+    /// The boundary between a φ with a steady flow and one without, located by bisection of
+    /// the existence of a flow (the ends of [`steady_range`]).
+    Existence,
+    /// The end of the searched interval of φ: flows exist there, so the range may continue.
+    GridEnd,
+    /// A fold of the branch of bases in (ln m, φ): two bases merge and none exists beyond
+    /// (φ_exist of Figs 4.6, 4.7).
+    Fold,
+    /// Where the base depth diverges as φ approaches it (φ_max of Figs 4.6, 4.7): located by
+    /// bisection of the existence of a flow, since the branch has no fold there.
+    Asymptote,
+    /// Where the flow reaches a given depth β (φ_β2 of Figs 4.6, 4.7), by Brent on β(φ).
+    Depth,
+}
+
+/// One end of a range.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RangeEnd {
+    /// The end (degrees): the root finder's estimate.
+    pub phi_deg: f64,
+    /// What kind of end.
+    pub kind: EndKind,
+    /// An interval known to contain the end (degrees, lo ≤ hi); for an existence edge the
+    /// final bisection bracket, one end with a flow and one without.
+    pub bracket: (f64, f64),
+}
+
+/// Settings of [`steady_range`] (the range at a fixed hold-up).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RangeConfig {
+    /// Grid spacing (degrees) of the walk, in [1e-3, 45]. A range narrower than this can be
+    /// missed.
+    pub grid_step_deg: f64,
+    /// Smallest φ searched (degrees), > 0: φ = 0 is the horizontal bed of §4.4, not an incline.
+    pub phi_min_deg: f64,
+    /// Largest φ searched (degrees), ≤ 45.
+    pub phi_max_deg: f64,
+    /// Bisection of each end: converged when the bracket half-width is at most
+    /// `x_tol·max(1, φ)`.
+    pub edge: RootConfig,
+}
+
+impl RangeConfig {
+    /// A 1° grid on [0.01°, 45°] for every preset; the ends bisected to x_tol 1e-3 (Fast),
+    /// 1e-4 (Default: a bracket of at most 2·1e-4·45 = 0.009° on (0, 45]) or 1e-6 (Accurate), at
+    /// most 64 bisections (each halves the bracket: 1° reaches 1e-6·45° in 15).
+    pub fn preset(p: Preset) -> Self {
+        let x_tol = match p {
+            Preset::Fast => 1e-3,
+            Preset::Default => 1e-4,
+            Preset::Accurate => 1e-6,
+        };
+        RangeConfig {
+            grid_step_deg: 1.0,
+            phi_min_deg: 0.01,
+            phi_max_deg: MAX_PHI_DEG,
+            edge: RootConfig {
+                x_tol,
+                f_tol: 0.0,
+                max_iterations: 64,
+            },
+        }
+    }
+
+    /// `OutOfRange` naming the first bad setting.
+    ///
+    /// # Errors
+    /// [`RangeError::OutOfRange`].
+    pub fn validate(&self) -> Result<(), RangeError> {
+        if !(1e-3..=MAX_PHI_DEG).contains(&self.grid_step_deg) {
+            return Err(out_of_range("grid_step_deg", self.grid_step_deg, "[1e-3, 45]"));
+        }
+        if !(self.phi_min_deg > 0.0 && self.phi_min_deg < self.phi_max_deg) {
+            return Err(out_of_range(
+                "phi_min_deg",
+                self.phi_min_deg,
+                "0 < phi_min_deg < phi_max_deg",
+            ));
+        }
+        if self.phi_max_deg.is_nan() || self.phi_max_deg > MAX_PHI_DEG {
+            return Err(out_of_range("phi_max_deg", self.phi_max_deg, "(phi_min_deg, 45]"));
+        }
+        check_root("edge", &self.edge)
+    }
+}
+
+impl Default for RangeConfig {
+    /// [`RangeConfig::preset`] at [`Preset::Default`].
+    fn default() -> Self {
+        Self::preset(Preset::Default)
+    }
+}
+
+/// The inclinations at which a scene at its hold-up has a steady flow.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SteadyRange {
-    /// Smallest φ (degrees) with a steady flow, to [`TOLERANCE_DEG`].
-    pub lo: f64,
-    /// Largest φ (degrees) with a steady flow, to [`TOLERANCE_DEG`].
-    pub hi: f64,
+    /// The lower end ([`EndKind::Existence`], or [`EndKind::GridEnd`] at `phi_min_deg`).
+    pub lo: RangeEnd,
+    /// The upper end ([`EndKind::Existence`], or [`EndKind::GridEnd`] at `phi_max_deg`).
+    pub hi: RangeEnd,
+    /// Solves of the model spent.
+    pub solves: usize,
+    /// The settings used.
+    pub config: RangeConfig,
 }
 
-/// True when the model at inclination `phi_deg` (a cheap update, [`Model::with_phi`]) has at
-/// least one steady flow.
-pub fn has_steady_flow(model: &Model, phi_deg: f64) -> bool {
-    model.with_phi(phi_deg).and_then(|m| m.solve()).is_ok()
+/// Whether a solve result is a flow (`Some`), no flow (`None`: [`InclineError::NoSteadyState`]
+/// or [`InclineError::NoBase`]) or a failure.
+fn flows_or_none(model: &Model, phi_deg: f64) -> Result<Option<(Model, Vec<Solution>)>, RangeError> {
+    let model_err = |source| RangeError::Model { phi_deg, source };
+    let m = model.with_phi(phi_deg).map_err(model_err)?;
+    match m.solve() {
+        Ok(f) => Ok(Some((m, f.solutions))),
+        Err(InclineError::NoSteadyState { .. } | InclineError::NoBase { .. }) => Ok(None),
+        Err(e) => Err(model_err(e)),
+    }
 }
 
-/// Bisection between `good` (has a flow) and `bad` (has none), to [`TOLERANCE_DEG`]; returns
-/// the last good φ.
-fn refine(model: &Model, mut good: f64, mut bad: f64) -> f64 {
-    // |good − bad| halves each pass: at most log2(GRID_STEP/TOL) + 1 = 8 passes.
-    for _ in 0..64 {
-        if (good - bad).abs() <= TOLERANCE_DEG {
+/// The points φ = `start` + k·`step` (k = 0, 1, …; `step` signed) inside [lo, hi], each probed,
+/// up to and including the first whose presence of a flow is `stop_at` (at most the number of
+/// grid points in [lo, hi]).
+fn walk<T>(
+    probe: &mut impl FnMut(f64) -> Result<Option<T>, RangeError>,
+    start: f64,
+    step: f64,
+    (lo, hi): (f64, f64),
+    stop_at: bool,
+) -> Result<Vec<(f64, Option<T>)>, RangeError> {
+    let steps = ((hi - lo) / step.abs()).floor() as usize + 1;
+    let mut visited = Vec::new();
+    for k in 0..=steps {
+        let phi = start + k as f64 * step;
+        if !(phi >= lo && phi <= hi) {
             break;
         }
-        let mid = 0.5 * (good + bad);
-        if has_steady_flow(model, mid) {
-            good = mid;
-        } else {
-            bad = mid;
+        let v = probe(phi)?;
+        let stop = v.is_some() == stop_at;
+        visited.push((phi, v));
+        if stop {
+            break;
         }
     }
-    good
+    Ok(visited)
 }
 
-/// The steady range of φ in (0, 45] degrees around `phi_deg` (a φ without a steady flow)
-/// for the scene's hold-up: the nearest φ with a flow on a [`GRID_STEP_DEG`] grid on either
-/// side of `phi_deg`, a walk in [`GRID_STEP_DEG`] steps to both ends of that interval, and
-/// bisection of each end to [`TOLERANCE_DEG`]. `None` when no grid point has a steady flow.
-/// A range narrower than the grid step can be missed; of several disjoint intervals the
-/// nearest is reported.
-pub fn steady_range(model: &Model, phi_deg: f64) -> Option<SteadyRange> {
-    let n = (MAX_PHI_DEG / GRID_STEP_DEG).round() as usize;
-    let inside = |p: f64| p > 0.0 && p <= MAX_PHI_DEG;
-    // Nearest grid point with a flow, alternating below and above (at most 2n solves).
+/// The edge of existence between `inside` (a flow) and `outside` (none): Brent on the
+/// indicator ±1 (pure bisection), from known end values.
+fn existence_edge_between(
+    has_flow: &mut impl FnMut(f64) -> Result<bool, RangeError>,
+    inside: f64,
+    outside: f64,
+    cfg: &RootConfig,
+    what: &'static str,
+) -> Result<(Root, (f64, f64)), RangeError> {
+    let r = find_root_from(
+        |p| has_flow(p).map(|b| if b { 1.0 } else { -1.0 }),
+        (inside, 1.0),
+        (outside, -1.0),
+        cfg,
+    )
+    .map_err(|e| root_error(what, (inside.min(outside), inside.max(outside)), e))?;
+    let bracket = r.bracket;
+    Ok((r, bracket))
+}
+
+/// The steady range in φ of `model`'s scene at its hold-up (every other value unchanged):
+/// from the grid point φ + k·`grid_step_deg` nearest to `phi_deg` with a steady flow
+/// (k = 0, −1, +1, −2, …, inside [`phi_min_deg`, `phi_max_deg`]), a walk on that grid to the
+/// first point without a flow on either side, and bisection of each end
+/// ([`EndKind::Existence`]); where the walk reaches the end of the searched interval, that end
+/// is probed and reported as [`EndKind::GridEnd`] if it has a flow. Of several disjoint
+/// intervals the nearest is reported; one narrower than the grid step can be missed.
+///
+/// [`phi_min_deg`]: RangeConfig::phi_min_deg
+/// [`phi_max_deg`]: RangeConfig::phi_max_deg
+///
+/// # Errors
+/// [`RangeError::OutOfRange`] for bad settings or a `phi_deg` outside [0, 45];
+/// [`RangeError::NoFlowOnGrid`] when no grid point has a flow; [`RangeError::Model`] when a
+/// solve fails other than by finding no flow; [`RangeError::NotConverged`].
+pub fn steady_range(model: &Model, phi_deg: f64, cfg: &RangeConfig) -> Result<SteadyRange, RangeError> {
+    cfg.validate()?;
+    if !(0.0..=MAX_PHI_DEG).contains(&phi_deg) {
+        return Err(out_of_range("phi_deg", phi_deg, "[0, 45]"));
+    }
+    let solves = Cell::new(0usize);
+    let mut has_flow = |p: f64| -> Result<bool, RangeError> {
+        solves.set(solves.get() + 1);
+        Ok(flows_or_none(model, p)?.is_some())
+    };
+    let step = cfg.grid_step_deg;
+    let domain = (cfg.phi_min_deg, cfg.phi_max_deg);
+    let inside = |p: f64| p >= domain.0 && p <= domain.1;
+    // Nearest grid point with a flow, alternating below and above; k·step spans the domain
+    // within `n` steps.
+    let n = ((domain.1 - domain.0) / step).ceil() as usize + 1;
     let mut found = None;
-    'search: for k in 1..=n {
-        for p in [
-            phi_deg - k as f64 * GRID_STEP_DEG,
-            phi_deg + k as f64 * GRID_STEP_DEG,
-        ] {
-            if inside(p) && has_steady_flow(model, p) {
-                found = Some(p);
-                break 'search;
+    let mut points = 0;
+    'search: for k in 0..=n {
+        let ks = k as f64 * step;
+        let candidates = if k == 0 {
+            [phi_deg, f64::NAN]
+        } else {
+            [phi_deg - ks, phi_deg + ks]
+        };
+        for p in candidates {
+            if inside(p) {
+                points += 1;
+                if has_flow(p)? {
+                    found = Some(p);
+                    break 'search;
+                }
             }
         }
     }
-    let ok = found?;
-    // Walk to each end (at most n steps each), then bisect between the last good and the
-    // first bad grid point; at the ends of (0, 45] the end itself is reported.
-    let end = |dir: f64| {
-        let mut good = ok;
-        for _ in 0..n {
-            let next = good + dir * GRID_STEP_DEG;
-            if !inside(next) {
-                let edge = if dir > 0.0 { MAX_PHI_DEG } else { TOLERANCE_DEG };
-                return if has_steady_flow(model, edge) {
-                    edge
-                } else {
-                    refine(model, good, edge)
-                };
-            }
-            if !has_steady_flow(model, next) {
-                return refine(model, good, next);
-            }
-            good = next;
-        }
-        good
+    let Some(ok) = found else {
+        return Err(RangeError::NoFlowOnGrid {
+            step_deg: step,
+            points,
+            from_deg: domain.0,
+            to_deg: domain.1,
+        });
     };
-    let lo = end(-1.0);
-    let hi = end(1.0);
-    Some(SteadyRange { lo, hi })
+    let mut end = |dir: f64| -> Result<RangeEnd, RangeError> {
+        let mut probe = |p: f64| has_flow(p).map(|b| b.then_some(()));
+        let visited = walk(&mut probe, ok + dir * step, dir * step, domain, false)?;
+        let good = visited.iter().rev().find(|v| v.1.is_some()).map_or(ok, |v| v.0);
+        let outside = match visited.last() {
+            Some((p, None)) => *p,
+            _ => {
+                // Flows up to the next grid point outside the domain: probe the domain's end.
+                let edge = if dir > 0.0 { domain.1 } else { domain.0 };
+                if has_flow(edge)? {
+                    return Ok(RangeEnd {
+                        phi_deg: edge,
+                        kind: EndKind::GridEnd,
+                        bracket: (edge, edge),
+                    });
+                }
+                edge
+            }
+        };
+        let what = if dir > 0.0 {
+            "upper end of the steady range"
+        } else {
+            "lower end of the steady range"
+        };
+        let (r, bracket) = existence_edge_between(&mut has_flow, good, outside, &cfg.edge, what)?;
+        Ok(RangeEnd {
+            phi_deg: r.x,
+            kind: EndKind::Existence,
+            bracket,
+        })
+    };
+    let lo = end(-1.0)?;
+    let hi = end(1.0)?;
+    Ok(SteadyRange {
+        lo,
+        hi,
+        solves: solves.get(),
+        config: *cfg,
+    })
+}
+
+/// Settings of [`dense_limits`] (the limits of the cold, dense flows at a fixed w_top).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DenseRangeConfig {
+    /// Step (degrees) of the bracketing scan φ = k·step, k = 1, 2, … up to 45°, in [1e-3, 45].
+    pub scan_step_deg: f64,
+    /// Smallest hold-up of a base counted as a flow, > 0. The prescribed-w_top procedure also
+    /// finds bases inside the thin free-surface layer (depth ~1e-5, hold-up ~0.6 w_top², e.g.
+    /// 6e-7 at θ = 5π/12, φ = 14°; they persist up to φ = 22° there): artefacts of the relaxed
+    /// free surface ν = 1e-6, not flows. The dense flows near the lower edge hold 1e-2
+    /// (φ = 5.7°).
+    pub m_min: f64,
+    /// Bisection of φ_max (the existence of a dense flow): half-width `x_tol·max(1, φ)`.
+    pub edge: RootConfig,
+    /// Brent on β(φ) − `depth_beta`.
+    pub depth: RootConfig,
+    /// The depth β of the lower curve (the text's: 2), > 0.
+    pub depth_beta: f64,
+    /// Offset (degrees) at which the fold φ_exist is confirmed by the §4.5 procedure itself:
+    /// no base at φ_exist − δ, two at φ_exist + δ (their hold-ups then differ by a factor ~2,
+    /// which the column scan resolves), in (0, scan_step_deg).
+    pub fold_probe_deg: f64,
+    /// The continuation to the fold (toward smaller φ).
+    pub branch: PhiBranchConfig,
+}
+
+impl DenseRangeConfig {
+    /// Scan step 0.25°, m_min 1e-3, fold probe 1e-3°, β = 2 and the default
+    /// [`PhiBranchConfig`] for every preset; φ_max bisected to x_tol 1e-4 / 1e-5 / 1e-7 and
+    /// φ_β2 by Brent to 1e-6 / 1e-8 / 1e-10 (Fast / Default / Accurate), at most 100
+    /// iterations each (the scan brackets are 0.25° wide: 1e-7·45° is reached in 16
+    /// bisections).
+    pub fn preset(p: Preset) -> Self {
+        let (edge_tol, depth_tol) = match p {
+            Preset::Fast => (1e-4, 1e-6),
+            Preset::Default => (1e-5, 1e-8),
+            Preset::Accurate => (1e-7, 1e-10),
+        };
+        let root = |x_tol| RootConfig {
+            x_tol,
+            f_tol: 0.0,
+            max_iterations: 100,
+        };
+        DenseRangeConfig {
+            scan_step_deg: 0.25,
+            m_min: 1e-3,
+            edge: root(edge_tol),
+            depth: root(depth_tol),
+            depth_beta: 2.0,
+            fold_probe_deg: 1e-3,
+            branch: PhiBranchConfig::default(),
+        }
+    }
+
+    /// `OutOfRange` naming the first bad setting.
+    ///
+    /// # Errors
+    /// [`RangeError::OutOfRange`]; the branch settings' errors as [`RangeError::Branch`].
+    pub fn validate(&self) -> Result<(), RangeError> {
+        if !(1e-3..=MAX_PHI_DEG).contains(&self.scan_step_deg) {
+            return Err(out_of_range("scan_step_deg", self.scan_step_deg, "[1e-3, 45]"));
+        }
+        if !(self.m_min > 0.0 && self.m_min.is_finite()) {
+            return Err(out_of_range("m_min", self.m_min, "(0, inf)"));
+        }
+        if !(self.depth_beta > 0.0 && self.depth_beta.is_finite()) {
+            return Err(out_of_range("depth_beta", self.depth_beta, "(0, inf)"));
+        }
+        if !(self.fold_probe_deg > 0.0 && self.fold_probe_deg < self.scan_step_deg) {
+            return Err(out_of_range(
+                "fold_probe_deg",
+                self.fold_probe_deg,
+                "(0, scan_step_deg)",
+            ));
+        }
+        check_root("edge", &self.edge)?;
+        check_root("depth", &self.depth)?;
+        self.branch.validate().map_err(|source| RangeError::Branch {
+            start_deg: f64::NAN,
+            source: Box::new(source),
+        })
+    }
+}
+
+impl Default for DenseRangeConfig {
+    /// [`DenseRangeConfig::preset`] at [`Preset::Default`].
+    fn default() -> Self {
+        Self::preset(Preset::Default)
+    }
+}
+
+/// The limits of the cold, dense flows at a fixed free-surface temperature (Figs 4.6, 4.7).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DenseLimits {
+    /// The free-surface temperature.
+    pub w_top: f64,
+    /// φ_exist: the smallest φ with a base ([`EndKind::Fold`]), bracketed by the scan.
+    pub exist: RangeEnd,
+    /// The fold at φ_exist, with the hold-up of the base where the two bases merge.
+    pub fold: PhiFold,
+    /// φ at depth β = `depth_beta` ([`EndKind::Depth`]; [`EndKind::Fold`] at φ_exist when the
+    /// first dense flow of the scan is already that deep).
+    pub depth: RangeEnd,
+    /// φ_max: the largest φ with a dense flow ([`EndKind::Asymptote`]).
+    pub max: RangeEnd,
+    /// The last scan point with a dense flow (degrees).
+    pub last_scan_deg: f64,
+    /// Bases the §4.5 procedure finds at φ_exist ∓ `fold_probe_deg` (0 and ≥ 2).
+    pub probes: (usize, usize),
+    /// Solves of the model spent (scan, probes, bisection, Brent).
+    pub solves: usize,
+    /// Residual evaluations of the continuation to the fold.
+    pub branch_evaluations: usize,
+    /// The settings used.
+    pub config: DenseRangeConfig,
+}
+
+/// The dense flow at φ: the per-φ model ([`Model::with_phi`]) and the shallowest base of the
+/// prescribed-w_top procedure with hold-up at least `m_min`, or `None` (no base, or only
+/// bases in the free-surface layer).
+///
+/// # Errors
+/// [`RangeError::Model`] when the model fails other than by finding no base.
+pub fn dense_flow(model: &Model, phi_deg: f64, m_min: f64) -> Result<Option<(Model, Solution)>, RangeError> {
+    Ok(flows_or_none(model, phi_deg)?
+        .and_then(|(m, sols)| sols.into_iter().find(|s| s.scalars.m_t >= m_min).map(|s| (m, s))))
+}
+
+/// The limits of the steady range of the cold, dense flows of `model`'s scene at its
+/// prescribed free-surface temperature w_top (Figs 4.6, 4.7; the scene's φ is not used):
+///
+/// * a scan φ = k·`scan_step_deg` from below to the first point with a dense flow
+///   ([`dense_flow`]) and on to the first without one;
+/// * φ_exist: the fold of the branch of bases in (ln m, φ) followed from the first dense flow
+///   toward smaller φ ([`existence_edge`]; the dense base and a base inside the free-surface
+///   layer merge there and no base exists below), required to be a minimum of φ between the
+///   scan points around it and confirmed by the §4.5 procedure: no base at
+///   φ_exist − `fold_probe_deg`, at least two at φ_exist + `fold_probe_deg`;
+/// * φ_max: bisection of the existence of a dense flow between the last scan point with one
+///   and the next (the base depth diverges there, so it is no fold);
+/// * φ_β: Brent on β(φ) − `depth_beta` between the scan points that bracket it.
+///
+/// # Errors
+/// [`RangeError::NeedsTopTemperature`] for a hold-up scene; [`RangeError::OutOfRange`] for bad
+/// settings; [`RangeError::NoFlowOnGrid`]; [`RangeError::OpenAbove`] when dense flows reach
+/// 45°; [`RangeError::Branch`], [`RangeError::FoldNotBracketed`],
+/// [`RangeError::FoldNotConfirmed`] for the lower edge; [`RangeError::NoDepth`],
+/// [`RangeError::NoFlowInside`]; [`RangeError::NotConverged`]; [`RangeError::Model`].
+pub fn dense_limits(model: &Model, cfg: &DenseRangeConfig) -> Result<DenseLimits, RangeError> {
+    let w_top = match model.target() {
+        Target::TopTemperature { w_top, .. } => w_top,
+        Target::Holdup(m_t) => return Err(RangeError::NeedsTopTemperature { m_t }),
+    };
+    cfg.validate()?;
+    let solves = Cell::new(0usize);
+    let mut dense = |p: f64| -> Result<Option<Scalars>, RangeError> {
+        solves.set(solves.get() + 1);
+        Ok(dense_flow(model, p, cfg.m_min)?.map(|(_, s)| s.scalars))
+    };
+    let step = cfg.scan_step_deg;
+    let domain = (step, MAX_PHI_DEG);
+    // Up to the first dense flow, then on to the first φ without one.
+    let below = walk(&mut dense, step, step, domain, true)?;
+    let (phi0, first) = match below.last() {
+        Some((p, Some(s))) => (*p, *s),
+        _ => {
+            return Err(RangeError::NoFlowOnGrid {
+                step_deg: step,
+                points: below.len(),
+                from_deg: domain.0,
+                to_deg: domain.1,
+            });
+        }
+    };
+    let lo_out = if below.len() >= 2 {
+        below[below.len() - 2].0
+    } else {
+        0.0
+    };
+    let mut scan = vec![(phi0, first)];
+    let above = walk(&mut dense, phi0 + step, step, domain, false)?;
+    let mut phi_out = None;
+    for (p, s) in above {
+        match s {
+            Some(s) => scan.push((p, s)),
+            None => phi_out = Some(p),
+        }
+    }
+    let last = scan[scan.len() - 1].0;
+    let Some(phi_out) = phi_out else {
+        return Err(RangeError::OpenAbove { phi_deg: last });
+    };
+    // Lower edge: the fold of the branch of bases, followed from the first dense flow.
+    let start_model = model.with_phi(phi0).map_err(|source| RangeError::Model {
+        phi_deg: phi0,
+        source,
+    })?;
+    let (fold, branch) =
+        existence_edge(start_model.scene(), w_top, (first.m_t, phi0), &cfg.branch).map_err(|source| {
+            RangeError::Branch {
+                start_deg: phi0,
+                source: Box::new(source),
+            }
+        })?;
+    let exist = fold.phi_deg;
+    if !(fold.kind == FoldKind::Minimum && exist > lo_out && exist < phi0) {
+        return Err(RangeError::FoldNotBracketed {
+            fold,
+            below_deg: lo_out,
+            above_deg: phi0,
+        });
+    }
+    let base_count = |p: f64| -> Result<usize, RangeError> {
+        solves.set(solves.get() + 1);
+        Ok(flows_or_none(model, p)?.map_or(0, |(_, s)| s.len()))
+    };
+    let probes = (
+        base_count(exist - cfg.fold_probe_deg)?,
+        base_count(exist + cfg.fold_probe_deg)?,
+    );
+    if !(probes.0 == 0 && probes.1 >= 2) {
+        return Err(RangeError::FoldNotConfirmed {
+            phi_deg: exist,
+            probe_deg: cfg.fold_probe_deg,
+            below: probes.0,
+            above: probes.1,
+        });
+    }
+    // Upper edge: bisection of the existence of a dense flow.
+    let mut has_flow = |p: f64| dense(p).map(|s| s.is_some());
+    let (r, bracket) =
+        existence_edge_between(&mut has_flow, last, phi_out, &cfg.edge, "upper existence edge")?;
+    let max = RangeEnd {
+        phi_deg: r.x,
+        kind: EndKind::Asymptote,
+        bracket,
+    };
+    // Depth β: Brent on β(φ) − β between the scan points that bracket it.
+    let target = cfg.depth_beta;
+    let depth = match scan.iter().position(|s| s.1.beta >= target) {
+        Some(0) => RangeEnd {
+            phi_deg: exist,
+            kind: EndKind::Fold,
+            bracket: (exist, exist),
+        },
+        Some(k) => {
+            let (a, b) = (scan[k - 1], scan[k]);
+            let r = find_root_from(
+                |p| {
+                    dense(p)?
+                        .map(|s| s.beta - target)
+                        .ok_or(RangeError::NoFlowInside { phi_deg: p })
+                },
+                (a.0, a.1.beta - target),
+                (b.0, b.1.beta - target),
+                &cfg.depth,
+            )
+            .map_err(|e| root_error("depth", (a.0, b.0), e))?;
+            RangeEnd {
+                phi_deg: r.x,
+                kind: EndKind::Depth,
+                bracket: r.bracket,
+            }
+        }
+        None => {
+            return Err(RangeError::NoDepth {
+                beta: target,
+                deepest: scan.iter().map(|s| s.1.beta).fold(f64::NEG_INFINITY, f64::max),
+            });
+        }
+    };
+    Ok(DenseLimits {
+        w_top,
+        exist: RangeEnd {
+            phi_deg: exist,
+            kind: EndKind::Fold,
+            bracket: (lo_out, phi0),
+        },
+        fold,
+        depth,
+        max,
+        last_scan_deg: last,
+        probes,
+        solves: solves.get(),
+        branch_evaluations: branch.evaluations,
+        config: *cfg,
+    })
+}
+
+/// Settings of [`sign_change`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CrossingConfig {
+    /// The bracketing grid in φ (degrees): `points` points φ_i = from + (to − from)·i/(points − 1),
+    /// 0 ≤ from < to ≤ 45.
+    pub grid_deg: (f64, f64),
+    /// Grid points, in [2, 100 000].
+    pub points: usize,
+    /// Brent on φ in the first bracket.
+    pub root: RootConfig,
+}
+
+impl CrossingConfig {
+    /// A 1° grid over [0°, 45°] (46 points) for every preset; Brent to x_tol 1e-4 / 1e-6 /
+    /// 1e-8 (Fast / Default / Accurate; the scalars of a flow are accurate to ~1e-8 relative),
+    /// at most 100 iterations.
+    pub fn preset(p: Preset) -> Self {
+        let x_tol = match p {
+            Preset::Fast => 1e-4,
+            Preset::Default => 1e-6,
+            Preset::Accurate => 1e-8,
+        };
+        CrossingConfig {
+            grid_deg: (0.0, MAX_PHI_DEG),
+            points: 46,
+            root: RootConfig {
+                x_tol,
+                f_tol: 0.0,
+                max_iterations: 100,
+            },
+        }
+    }
+
+    /// `OutOfRange` naming the first bad setting.
+    ///
+    /// # Errors
+    /// [`RangeError::OutOfRange`].
+    pub fn validate(&self) -> Result<(), RangeError> {
+        let (a, b) = self.grid_deg;
+        if !(a >= 0.0 && a < b && b <= MAX_PHI_DEG) {
+            return Err(out_of_range("grid_deg", a, "0 <= from < to <= 45"));
+        }
+        if !(2..=100_000).contains(&self.points) {
+            return Err(out_of_range("points", self.points as f64, "[2, 100000]"));
+        }
+        check_root("root", &self.root)
+    }
+}
+
+impl Default for CrossingConfig {
+    /// [`CrossingConfig::preset`] at [`Preset::Default`].
+    fn default() -> Self {
+        Self::preset(Preset::Default)
+    }
+}
+
+/// A sign change of a scalar of the steady flow over φ.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Crossing {
+    /// The φ of the sign change (degrees), Brent's estimate.
+    pub phi_deg: f64,
+    /// The scalar there (zero to the root tolerance).
+    pub value: f64,
+    /// The grid points that bracket it (degrees).
+    pub grid_bracket: (f64, f64),
+    /// Brent's iterations.
+    pub iterations: usize,
+    /// Solves of the model spent (grid walk and Brent).
+    pub solves: usize,
+    /// The settings used.
+    pub config: CrossingConfig,
+}
+
+/// The unique steady flow of `model`'s scene at φ (a cheap update, [`Model::with_phi`]), with
+/// its per-φ model.
+///
+/// # Errors
+/// [`RangeError::NotUnique`] when there is no flow or several; [`RangeError::Model`].
+pub fn unique_flow(model: &Model, phi_deg: f64) -> Result<(Model, Solution), RangeError> {
+    match flows_or_none(model, phi_deg)? {
+        Some((m, mut sols)) if sols.len() == 1 => match sols.pop() {
+            Some(s) => Ok((m, s)),
+            None => Err(RangeError::NotUnique { phi_deg, flows: 0 }),
+        },
+        Some((_, sols)) => Err(RangeError::NotUnique {
+            phi_deg,
+            flows: sols.len(),
+        }),
+        None => Err(RangeError::NotUnique { phi_deg, flows: 0 }),
+    }
+}
+
+/// The first φ of the grid at which `scalar` of the unique steady flow of `model`'s scene at
+/// its hold-up ([`unique_flow`]) changes sign (`(v_i < 0) ≠ (v_{i+1} < 0)`), walking the grid
+/// from its start, refined by Brent on φ (`solve::root::find_root_from`, the bracket's values
+/// from the walk). E.g. the zero crossings of u_top, ṁ (4.24) and u_bottom of Fig. 4.16.
+///
+/// # Errors
+/// [`RangeError::OutOfRange`] for bad settings; [`RangeError::NoSignChange`];
+/// [`RangeError::NotUnique`] at a φ without exactly one flow; [`RangeError::NotConverged`];
+/// [`RangeError::Root`] for a non-finite scalar; [`RangeError::Model`].
+pub fn sign_change(
+    model: &Model,
+    scalar: impl Fn(&Scalars) -> f64,
+    cfg: &CrossingConfig,
+) -> Result<Crossing, RangeError> {
+    cfg.validate()?;
+    let solves = Cell::new(0usize);
+    let f = |p: f64| -> Result<f64, RangeError> {
+        solves.set(solves.get() + 1);
+        Ok(scalar(&unique_flow(model, p)?.1.scalars))
+    };
+    let (from, to) = cfg.grid_deg;
+    let n = cfg.points;
+    let at = |i: usize| from + (to - from) * i as f64 / (n - 1) as f64;
+    let mut prev = (at(0), f(at(0))?);
+    for i in 1..n {
+        let next = (at(i), f(at(i))?);
+        if (prev.1 < 0.0) != (next.1 < 0.0) {
+            let r = find_root_from(&f, prev, next, &cfg.root)
+                .map_err(|e| root_error("sign change", (prev.0, next.0), e))?;
+            return Ok(Crossing {
+                phi_deg: r.x,
+                value: r.f,
+                grid_bracket: (prev.0, next.0),
+                iterations: r.iterations,
+                solves: solves.get(),
+                config: *cfg,
+            });
+        }
+        prev = next;
+    }
+    Err(RangeError::NoSignChange {
+        from_deg: from,
+        to_deg: to,
+        points: n,
+    })
 }

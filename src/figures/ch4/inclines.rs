@@ -9,10 +9,12 @@ use super::{
     follow, line_plot, profile_rows, solve_all, uphill_parameters, uphill_scene, verify, vibrating,
 };
 use crate::figures::{FigureError, PlotSpec, Table, format_sig};
+use incline::Scalars;
 use incline::branch::{BranchFlow, FoldKind, HoldupBranch, HoldupBranchConfig, trace_holdup_branch};
+use incline::range::{self, CrossingConfig};
 use incline::scene::DEFAULT_NU_TOP;
 use incline::{Model, Scene, Solution, catalogue};
-use solve::root::{RootConfig, find_root};
+use solve::root::RootConfig;
 use std::f64::consts::PI;
 use std::sync::OnceLock;
 
@@ -840,39 +842,27 @@ fn uphill_point(id: &'static str, phi: f64) -> Result<Point, FigureError> {
     Ok(Point { model, sol, count: 1 })
 }
 
-/// Brent on φ (solve::root::find_root) of one scalar of the Fig. 4.16 flow, bracketed by the
-/// grid's sign change; x_tol 1e-6 degrees (the scalars are accurate to ~1e-8 relative).
-fn crossing(id: &'static str, which: usize, t: &Table) -> Result<f64, FigureError> {
-    let col = 1 + which;
-    let bracket = t
-        .rows
-        .windows(2)
-        .find(|w| (w[0][col] < 0.0) != (w[1][col] < 0.0))
-        .map(|w| (w[0][0], w[1][0]));
-    let Some((a, b)) = bracket else {
-        return Err(FigureError::Check {
+/// The φ where one scalar of the Fig. 4.16 flow changes sign ([`range::sign_change`]): the
+/// first sign change on the figure's grid, refined by Brent on φ to x_tol 1e-6 degrees (the
+/// scalars are accurate to ~1e-8 relative).
+fn crossing(id: &'static str, which: usize) -> Result<f64, FigureError> {
+    let model = Model::new(&uphill_scene(0.0)).map_err(err(id))?;
+    let cfg = CrossingConfig {
+        grid_deg: (0.0, PHI_GRID_MAX),
+        points: PHI_GRID_POINTS,
+        root: RootConfig {
+            x_tol: 1e-6,
+            f_tol: 0.0,
+            max_iterations: 100,
+        },
+    };
+    let scalar = |s: &Scalars| [s.u_top, s.m_dot, s.u_bottom][which];
+    range::sign_change(&model, scalar, &cfg)
+        .map(|c| c.phi_deg)
+        .map_err(|e| FigureError::Check {
             figure: id,
-            reason: format!("{} does not change sign on the grid", TEXT_CROSSINGS[which].0),
-        });
-    };
-    let cfg = RootConfig {
-        x_tol: 1e-6,
-        f_tol: 0.0,
-        max_iterations: 100,
-    };
-    let f = |phi: f64| -> Result<f64, FigureError> {
-        let p = uphill_point(id, phi)?;
-        let s = &p.sol.scalars;
-        Ok([s.u_top, s.m_dot, s.u_bottom][which])
-    };
-    match find_root(f, a, b, &cfg) {
-        Ok(r) => Ok(r.x),
-        Err(solve::SolveError::System(e)) => Err(e),
-        Err(e) => Err(FigureError::Check {
-            figure: id,
-            reason: format!("root of {} on [{a}, {b}]: {e}", TEXT_CROSSINGS[which].0),
-        }),
-    }
+            reason: format!("the sign change of {}: {e}", TEXT_CROSSINGS[which].0),
+        })
 }
 
 pub(super) fn fig4_16() -> Result<Table, FigureError> {
@@ -914,7 +904,7 @@ pub(super) fn fig4_16() -> Result<Table, FigureError> {
         "phi at u_bottom = 0 (deg)",
     ];
     for (which, name) in names.into_iter().enumerate() {
-        let phi = crossing(id, which, &t)?;
+        let phi = crossing(id, which)?;
         // 5 digits: Brent to 1e-6 degrees.
         t.parameters.push((
             name,

@@ -4,201 +4,37 @@
 
 use super::{DIGITS, E, MASS_TOL, err, fail, line_plot, verify};
 use crate::figures::{FigureError, Table};
-use incline::branch::{FoldKind, PhiBranchConfig, existence_edge};
-use incline::{InclineError, Model, Scalars, Scene, catalogue};
-use solve::root::{RootConfig, find_root};
+use incline::range::{self, DenseRangeConfig};
+use incline::{Model, Scene, catalogue};
 use std::f64::consts::{FRAC_PI_6, PI};
 
 /// Free-surface temperature of the "cold" flows used for the range limits: on the plateau
 /// where β no longer depends on w_top (at φ = 13.5°, β changes by 1.6e-4 between w_top = 1e-3
 /// and 1e-2; at φ = 6°, by 1.2e-3 between 1e-5 and 1e-3).
 const W_COLD: f64 = 1e-3;
-/// Step of the bracketing scan in φ (degrees) before the edges are refined.
-const PHI_SCAN_STEP: f64 = 0.25;
-/// Refinement tolerance of the edges (degrees).
-const PHI_TOL: f64 = 1e-5;
-
-/// Smallest hold-up of a base counted as a flow. The prescribed-w_top procedure also finds
-/// bases inside the thin free-surface layer (depth ~1e-5, hold-up ~0.6 w_top², e.g. 6e-7 at
-/// θ = 5π/12, φ = 14°; they persist up to φ = 22° there): artefacts of the relaxed free
-/// surface ν = 1e-6, not flows. The dense flows near the lower edge hold 1e-2 (φ = 5.7°).
-const M_MIN: f64 = 1e-3;
-
-/// The cold flow at φ: the shallowest base of the prescribed-w_top procedure with hold-up at
-/// least [`M_MIN`], or None.
-/// With `check`, its energy balance and hold-up are verified (done for the flows the table
-/// reports; near-surface bases of hold-up ~1e-4 balance only to ~1e-4 relative, and only
-/// their existence is used).
-fn cold_flow(
-    id: &'static str,
-    theta: f64,
-    e: f64,
-    phi: f64,
-    check: bool,
-) -> Result<Option<Scalars>, FigureError> {
-    let model = Model::new(&cold_scene(theta, e, phi)).map_err(err(id))?;
-    match model.solve() {
-        Ok(f) => match f.solutions.iter().find(|s| s.scalars.m_t >= M_MIN) {
-            Some(sol) => {
-                if check {
-                    verify(id, &model, sol, MASS_TOL)?;
-                }
-                Ok(Some(sol.scalars))
-            }
-            None => Ok(None),
-        },
-        Err(InclineError::NoBase { .. }) => Ok(None),
-        Err(e) => Err(FigureError::compute(id, e)),
-    }
-}
-
-/// Inclination offset (degrees) at which the fold φ_exist is confirmed by the §4.5 procedure
-/// itself: no base at φ_exist − δ, two at φ_exist + δ (their hold-ups then differ by a factor
-/// ~2, which the column scan resolves).
-const EDGE_PROBE: f64 = 1e-3;
-
 /// The scene of the cold flows at (θ, e, φ).
 fn cold_scene(theta: f64, e: f64, phi: f64) -> Scene {
     catalogue::free_surface(theta, e, phi, W_COLD)
 }
 
-/// Number of bases of the §4.5 procedure at free-surface temperature [`W_COLD`] (every base,
-/// whatever its hold-up).
-fn base_count(id: &'static str, theta: f64, e: f64, phi: f64) -> Result<usize, FigureError> {
-    match Model::new(&cold_scene(theta, e, phi)).map_err(err(id))?.solve() {
-        Ok(f) => Ok(f.solutions.len()),
-        Err(InclineError::NoBase { .. }) => Ok(0),
-        Err(e) => Err(FigureError::compute(id, e)),
+/// The limits of the steady range at (θ, e) ([`range::dense_limits`]: φ_exist, a fold of the
+/// branch of cold bases; φ_β2, Brent on β(φ) − 2; φ_max, bisection of the existence of a cold
+/// flow), in degrees, and the hold-up of the base at φ_exist. The flows the table reports
+/// (at φ_β2 and the last scan point with a cold flow) satisfy the energy balance and the
+/// hold-up ([`verify`]; near-surface bases of hold-up ~1e-4 balance only to ~1e-4 relative,
+/// and only their existence is used).
+fn phi_limits(id: &'static str, theta: f64, e: f64, cfg: &DenseRangeConfig) -> Result<[f64; 4], FigureError> {
+    let model = Model::new(&cold_scene(theta, e, cfg.scan_step_deg)).map_err(err(id))?;
+    let l = range::dense_limits(&model, cfg)
+        .map_err(|er| fail(id, format!("steady range at theta = {theta}, e = {e}: {er}")))?;
+    for phi in [l.depth.phi_deg, l.last_scan_deg] {
+        let flow = range::dense_flow(&model, phi, cfg.m_min).map_err(|er| FigureError::compute(id, er))?;
+        let Some((m, sol)) = flow else {
+            return Err(fail(id, format!("no cold flow at phi = {phi} inside the range")));
+        };
+        verify(id, &m, &sol, MASS_TOL)?;
     }
-}
-
-/// The limits of the steady range at (θ, e): φ_exist, φ_β2, φ_max (degrees) and the hold-up
-/// of the base at φ_exist.
-///
-/// φ_exist is a fold of the branch of cold bases in (ln m, φ): the dense base and a base
-/// inside the free-surface layer merge there and no base exists below. It is found by
-/// pseudo-arclength continuation from the first scan point with a cold flow toward smaller φ
-/// ([`existence_edge`]), then confirmed by the §4.5 procedure at φ_exist ± [`EDGE_PROBE`].
-/// φ_max is not a fold (the base depth diverges as φ → φ_max; docs/parts/continuation.md), so
-/// it stays a bisection of the existence of a cold flow; φ_β2 is Brent on β(φ) − 2.
-fn phi_limits(id: &'static str, theta: f64, e: f64) -> Result<[f64; 4], FigureError> {
-    let mut scan: Vec<(f64, Option<Scalars>)> = Vec::new();
-    let mut phi = PHI_SCAN_STEP;
-    // Scan up to the first φ without a base after one with a base (bounded by 45°).
-    while phi <= incline::scene::MAX_PHI_DEG {
-        let f = cold_flow(id, theta, e, phi, false)?;
-        let stop = f.is_none() && scan.iter().any(|s| s.1.is_some());
-        scan.push((phi, f));
-        if stop {
-            break;
-        }
-        phi += PHI_SCAN_STEP;
-    }
-    let first = scan.iter().position(|s| s.1.is_some());
-    let last = scan.iter().rposition(|s| s.1.is_some());
-    let (Some(first), Some(last)) = (first, last) else {
-        return Err(fail(
-            id,
-            format!("no steady flow at theta = {theta}, e = {e} for phi up to 45 deg"),
-        ));
-    };
-    if last + 1 >= scan.len() {
-        return Err(fail(
-            id,
-            format!("steady flows up to 45 deg at theta = {theta}, e = {e}"),
-        ));
-    }
-    if scan[first..=last].iter().any(|s| s.1.is_none()) {
-        return Err(fail(
-            id,
-            format!("the steady range at theta = {theta}, e = {e} has a gap"),
-        ));
-    }
-    // Lower edge: the fold of the branch of bases, followed from the first cold flow.
-    let (phi0, m0) = match &scan[first] {
-        (p, Some(s)) => (*p, s.m_t),
-        _ => return Err(fail(id, "no cold flow at the first scan point".into())),
-    };
-    let (fold, _) = existence_edge(
-        &cold_scene(theta, e, phi0),
-        W_COLD,
-        (m0, phi0),
-        &PhiBranchConfig::default(),
-    )
-    .map_err(|er| {
-        fail(
-            id,
-            format!("lower existence edge at theta = {theta}, e = {e}: {er}"),
-        )
-    })?;
-    let exist_min = fold.phi_deg;
-    let lo_out = if first == 0 { 0.0 } else { scan[first - 1].0 };
-    if !(fold.kind == FoldKind::Minimum && exist_min > lo_out && exist_min < phi0) {
-        return Err(fail(
-            id,
-            format!(
-                "lower edge {fold:?} is not a minimum of phi between the scan points {lo_out} and {phi0}"
-            ),
-        ));
-    }
-    let below = base_count(id, theta, e, exist_min - EDGE_PROBE)?;
-    let above = base_count(id, theta, e, exist_min + EDGE_PROBE)?;
-    if !(below == 0 && above >= 2) {
-        return Err(fail(
-            id,
-            format!(
-                "fold at phi = {exist_min}: {below} bases {EDGE_PROBE} deg below (want 0), {above} above (want >= 2)"
-            ),
-        ));
-    }
-    let cfg = RootConfig {
-        x_tol: PHI_TOL,
-        f_tol: 0.0,
-        max_iterations: 100,
-    };
-    // Upper edge: a bracketed root of the existence indicator ±1 (bisection to PHI_TOL).
-    let mut indicator = |p: f64| -> Result<f64, FigureError> {
-        Ok(if cold_flow(id, theta, e, p, false)?.is_some() {
-            1.0
-        } else {
-            -1.0
-        })
-    };
-    let phi_max = find_root(&mut indicator, scan[last].0, scan[last + 1].0, &cfg)
-        .map_err(|e| fail(id, format!("upper existence edge: {e}")))?
-        .x;
-    // β = 2: Brent on β(φ) − 2 between the scan points that bracket it.
-    let betas: Vec<(f64, f64)> = scan[first..=last]
-        .iter()
-        .filter_map(|(p, s)| s.map(|s| (*p, s.beta)))
-        .collect();
-    let beta2 = match betas.iter().position(|b| b.1 >= 2.0) {
-        Some(0) => exist_min,
-        Some(k) => {
-            find_root(
-                |p| -> Result<f64, FigureError> {
-                    cold_flow(id, theta, e, p, false)?
-                        .map(|s| s.beta - 2.0)
-                        .ok_or_else(|| fail(id, format!("no cold flow at phi = {p} inside the range")))
-                },
-                betas[k - 1].0,
-                betas[k].0,
-                &RootConfig { x_tol: 1e-8, ..cfg },
-            )
-            .map_err(|e| fail(id, format!("beta = 2: {e}")))?
-            .x
-        }
-        None => {
-            return Err(fail(
-                id,
-                format!("no cold flow of depth 2 at theta = {theta}, e = {e}"),
-            ));
-        }
-    };
-    // The flows the table reports satisfy the energy balance and hold-up.
-    cold_flow(id, theta, e, beta2, true)?;
-    cold_flow(id, theta, e, scan[last].0, true)?;
-    Ok([exist_min, beta2, phi_max, fold.m])
+    Ok([l.exist.phi_deg, l.depth.phi_deg, l.max.phi_deg, l.fold.m])
 }
 
 fn limits_table(
@@ -210,10 +46,11 @@ fn limits_table(
     params: Vec<(&'static str, String)>,
     x_label: &str,
 ) -> Result<Table, FigureError> {
+    let cfg = DenseRangeConfig::default();
     let mut rows = Vec::new();
     for &x in xs {
         let (theta, e) = at(x);
-        let l = phi_limits(id, theta, e)?;
+        let l = phi_limits(id, theta, e, &cfg)?;
         rows.push(vec![x, l[0], l[1], l[2], l[3]]);
     }
     Ok(Table {
@@ -230,7 +67,7 @@ fn limits_table(
         ],
         rows,
         // φ_exist is a fold (quadratic in the arclength: converged far below 1e-6 relative);
-        // φ_max is bisected to PHI_TOL = 1e-5 deg (~1e-6 relative): 6 digits.
+        // φ_max is bisected to x_tol = 1e-5 (DenseRangeConfig) (~1e-6 relative): 6 digits.
         significant_digits: DIGITS,
         zero_floor: 1e-300,
         plot: line_plot(
@@ -246,27 +83,29 @@ fn limits_table(
 }
 
 fn limit_params(extra: (&'static str, String)) -> Vec<(&'static str, String)> {
+    let cfg = DenseRangeConfig::default();
+    let (scan_step, probe, tol, m_min) = (cfg.scan_step_deg, cfg.fold_probe_deg, cfg.edge.x_tol, cfg.m_min);
     vec![
         ("alpha", "0".into()),
         extra,
         ("w_top of the cold flows", W_COLD.to_string()),
-        ("bracketing scan in phi (deg)", PHI_SCAN_STEP.to_string()),
+        ("bracketing scan in phi (deg)", scan_step.to_string()),
         (
             "phi_exist",
             format!(
-                "fold of the branch of bases in (ln m, phi) (incline::branch::existence_edge), confirmed by 0 bases at -{EDGE_PROBE} deg and 2 at +{EDGE_PROBE} deg"
+                "fold of the branch of bases in (ln m, phi) (incline::branch::existence_edge), confirmed by 0 bases at -{probe} deg and 2 at +{probe} deg"
             ),
         ),
         (
             "phi_max",
             format!(
-                "bisection of the existence of a cold flow to {PHI_TOL} deg (an asymptote: the base depth diverges, not a fold)"
+                "bisection of the existence of a cold flow to {tol} deg (an asymptote: the base depth diverges, not a fold)"
             ),
         ),
         ("m_max searched", "100".into()),
         (
             "smallest hold-up counted as a flow in the scan",
-            M_MIN.to_string(),
+            m_min.to_string(),
         ),
     ]
 }

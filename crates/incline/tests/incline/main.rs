@@ -3,5 +3,6 @@
 
 mod explore;
 mod physics;
+mod range;
 mod scene;
 mod updates;
