@@ -210,26 +210,29 @@ fn no_flow_hint(model: &Model, e: &InclineError) -> Option<String> {
     }
     let cfg = RangeConfig::default();
     let step = cfg.grid_step_deg;
-    // The bisection bracket's half-width is at most x_tol·max(1, φ) ≤ x_tol·45.
-    let tol = cfg.edge.x_tol * cfg.phi_max_deg;
-    let open = |end: &incline::range::RangeEnd| {
-        if end.kind == EndKind::GridEnd {
-            " (end of the search)"
+    // The final bisection bracket is at most 2·x_tol·max(1, φ) ≤ 2·x_tol·45 wide.
+    let tol = 2.0 * cfg.edge.x_tol * cfg.phi_max_deg;
+    // An end at the edge of the searched interval has flows there: the range may go on.
+    let open = |r: &incline::range::SteadyRange| {
+        if r.lo.kind == EndKind::GridEnd || r.hi.kind == EndKind::GridEnd {
+            format!(
+                " (flows up to the end of the search [{}, {}] deg)",
+                cfg.phi_min_deg, cfg.phi_max_deg
+            )
         } else {
-            ""
+            String::new()
         }
     };
     Some(match steady_range(model, phi_deg, &cfg) {
         Ok(r) if (r.lo.phi_deg..=r.hi.phi_deg).contains(&phi_deg) => format!(
-            "Flows at neighbouring inclinations exist (steady range at this hold-up about [{:.2}, {:.2}] deg, walking from phi in {step} deg steps and bisecting to {tol:.3} deg); widen solver.w_top_min / solver.w_top_max or raise solver.scan_points.",
+            "Flows at neighbouring inclinations exist (steady range at this hold-up about [{:.2}, {:.2}] deg, walking from phi in {step} deg steps and bisecting each end to a {tol:.3} deg bracket); widen solver.w_top_min / solver.w_top_max or raise solver.scan_points.",
             r.lo.phi_deg, r.hi.phi_deg,
         ),
         Ok(r) => format!(
-            "phi = {phi_deg} deg is outside the steady range of this scene: at this hold-up steady flows exist for phi in [{:.2}, {:.2}] deg{}{} (found walking from phi in {step} deg steps, ends bisected to {tol:.3} deg){}.",
+            "phi = {phi_deg} deg is outside the steady range of this scene: at this hold-up steady flows exist for phi in [{:.2}, {:.2}] deg{} (found walking from phi in {step} deg steps, each end bisected to a {tol:.3} deg bracket){}.",
             r.lo.phi_deg,
             r.hi.phi_deg,
-            open(&r.lo),
-            open(&r.hi),
+            open(&r),
             if phi_deg > r.hi.phi_deg {
                 "; above it the flow accelerates"
             } else {
