@@ -14,7 +14,7 @@
 //!   crossings of u_top, ṁ (4.24), u_bottom of Fig. 4.16).
 //!
 //! Shared mechanics: each φ is a cheap update of one model ([`Model::with_phi`], bit-identical
-//! to a rebuild), never a rebuild; a bracketing walk in φ on a grid ([`walk`]); the edge of
+//! to a rebuild), never a rebuild; a bracketing walk in φ on a grid (`walk`); the edge of
 //! existence between a φ with a flow and one without by Brent on the indicator ±1
 //! ([`solve::root::find_root_from`]; on a ±1 indicator Brent's step is always the bisection, so
 //! this is bisection to the root finder's tolerance, `x_tol·max(1, φ)`); scalar roots by Brent
