@@ -15,8 +15,8 @@
 //! # The edges of the steady range in φ: the branch in (ln m, φ)
 //! At a fixed free-surface temperature the bases of the prescribed-w_top procedure (§4.5) are
 //! the zeros of the same residual in (ln m, φ), m the hold-up at the base: r(m, φ) with the
-//! model updated to each φ (`Model::with_phi`). [`follow_phi_branch`] follows them; [`existence_edge`] follows
-//! them toward smaller φ to the first fold (`solve::continuation::follow_to_first_fold`). In
+//! model updated to each φ (`Model::with_phi`). [`follow_phi_branch`] follows them;
+//! [`existence_edge`] follows them toward smaller φ to the first fold (`solve::continuation::follow_to_first_fold`). In
 //! our model the lower existence edge of the cold flows (Figs 4.6, 4.7) is such a fold: the
 //! dense base and a base inside the free-surface layer (ν_top = 10⁻⁶) approach and annihilate.
 //! The upper edge φ_max is not a fold: the base of the cold flow moves to infinite depth (its
@@ -764,8 +764,8 @@ fn phi_phys(x: f64, p: f64) -> (f64, f64) {
 /// Follows the bases of the prescribed-w_top procedure (§4.5) of `scene` at free-surface
 /// temperature `w_top` in (ln m, φ) from `start` = (m, φ in degrees), in the direction
 /// `cfg.continuation.direction` in φ: the zeros of r(m, φ) = H − w'_(4.22)/w at the depth
-/// where (4.23) gives m, with the model updated to each φ (`Model::with_phi`) (its prescribed m_t or w_top is not
-/// used).
+/// where (4.23) gives m, with the model updated to each φ (`Model::with_phi`; its prescribed
+/// m_t or w_top is not used).
 ///
 /// # Errors
 /// [`BranchError::OutOfRange`] for bad settings or w_top; [`BranchError::Model`] for an
