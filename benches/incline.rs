@@ -55,7 +55,13 @@ fn solves(c: &mut Criterion) {
         })
     });
     let mut scan = catalogue::anisotropic_incline();
-    scan.solver.rtol = Some(scan.solver.scan_rtol);
+    // The scan shots' tolerance: the preset's (solve::shooting::ScanStage) unless overridden.
+    let scan_rtol = scan
+        .solver
+        .scan
+        .rtol
+        .unwrap_or(solve::shooting::ScanStage::preset(scan.solver.preset.solve()).rtol);
+    scan.solver.ode.rtol = Some(scan_rtol);
     let scan = Model::new(&scan).expect("valid scene");
     g.bench_function("core-residual/anisotropic-incline/scan-tolerance", |b| {
         b.iter(|| {

@@ -130,16 +130,16 @@ impl Kind {
                     CHECK_TOL
                 };
                 s.solver.preset = PresetName::Accurate;
-                s.solver.rtol = Some(rtol);
-                s.solver.atol = Some(atol);
+                s.solver.ode.rtol = Some(rtol);
+                s.solver.ode.atol = Some(atol);
             }
             Kind::Preset(p) => s.solver.preset = p,
             Kind::Rk4(h) => {
                 s.solver.preset = PresetName::Default;
-                s.solver.method = Some(MethodName::Rk4);
-                s.solver.step = Some(h);
-                s.solver.w_top_min = range.0;
-                s.solver.w_top_max = range.1;
+                s.solver.ode.method = Some(MethodName::Rk4);
+                s.solver.ode.step = Some(h);
+                s.solver.scan.w_top_min = range.0;
+                s.solver.scan.w_top_max = range.1;
             }
         }
         s
@@ -395,7 +395,7 @@ fn breakdown(
     );
     for (k, row) in rows.iter().flatten().enumerate() {
         let scene = row.model.scene().clone();
-        if scene.solver.method.is_some() || scene.solver.rtol.is_some() {
+        if scene.solver.ode.method.is_some() || scene.solver.ode.rtol.is_some() {
             continue;
         }
         let m_t = scene.flow.m_t.context("hold-up scene")?;
@@ -474,7 +474,7 @@ fn breakdown_child(parallel: &[f64], timer: &Timer) -> Result<()> {
         .into_iter()
         .find(|d| d.breakdown)
         .context("a scene marked for the breakdown")?;
-    let full_range = (def.scene.solver.w_top_min, def.scene.solver.w_top_max);
+    let full_range = (def.scene.solver.scan.w_top_min, def.scene.solver.scan.w_top_max);
     let mut rows = Vec::new();
     for p in [PresetName::Fast, PresetName::Default, PresetName::Accurate] {
         let kind = Kind::Preset(p);
@@ -532,7 +532,7 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
     for def in scenes() {
         println!("{}", def.title);
         let t_scene = Instant::now();
-        let full_range = (def.scene.solver.w_top_min, def.scene.solver.w_top_max);
+        let full_range = (def.scene.solver.scan.w_top_min, def.scene.solver.scan.w_top_max);
         let reference = measure(
             Kind::Reference,
             &def.scene,
@@ -594,7 +594,9 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
             let parallel: Vec<String> = rows
                 .iter()
                 .flatten()
-                .filter(|r| r.model.scene().solver.method.is_none() && r.model.scene().solver.rtol.is_none())
+                .filter(|r| {
+                    r.model.scene().solver.ode.method.is_none() && r.model.scene().solver.ode.rtol.is_none()
+                })
                 .map(|r| r.solve.best.to_string())
                 .collect();
             breakdown_text = spawn_breakdown(&parallel, quick)?;
@@ -639,7 +641,7 @@ pub fn run(root: &Path, args: &[String]) -> Result<()> {
     out.push_str(
         "## Cost of a solve (vibrating incline, scene 3)\n\n\
          The scan evaluates the core residual at the scan tolerance (rtol = atol = max(preset rtol, \
-         `solver.scan_rtol` = 1e-4), i.e. the same for every preset, and the default ξ-rule where the preset's is the adaptive one of `accurate`: `Model::scan_residual`) on its samples (`flows.scan`); Σ scan shots \
+         `solver.scan.rtol` = 1e-4), i.e. the same for every preset, and the default ξ-rule where the preset's is the adaptive one of `accurate`: `Model::scan_residual`) on its samples (`flows.scan`); Σ scan shots \
          re-evaluates exactly those samples with those settings (per-sample best over repeated sweeps). Root \
          evaluations are `root.iterations` summed over the solutions: the paired secant rounds (two shots each) at \
          scan tolerance, the predictor pair at √(scan rtol·rtol), and the rounds at the preset's tolerances, whose \

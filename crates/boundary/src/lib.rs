@@ -5,7 +5,8 @@
 //! The main entry points are [`bumpy::BumpyBoundary`] (an impenetrable bumpy wall, eqs. (3.23),
 //! (3.30), (3.31)) and [`sieve::SieveBoundary`] (a vibrating sieve, eqs. (5.20)–(5.51)), each
 //! assembled once from geometry, restitution and [`Vibration`] and then evaluated at a
-//! [`FlowState`]. Chapter 6's dimensionless monosized sieve forms,
+//! [`FlowState`]. The serde form of a vibration in a scene file is [`spec::VibrationSpec`].
+//! Chapter 6's dimensionless monosized sieve forms,
 //! [`sieve::monosized::Monosized`], are an adapter over [`sieve::SieveBoundary`]. Every closed
 //! form has a brute-force counterpart in [`mod@reference`].
 //!
@@ -51,6 +52,7 @@ pub mod flow;
 pub mod model;
 pub mod reference;
 pub mod sieve;
+pub mod spec;
 pub mod vibration;
 
 pub use error::BoundaryError;

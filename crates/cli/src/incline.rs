@@ -10,6 +10,7 @@ use crate::CliError;
 use crate::app::{AppError, Application, ErrorKind, Report};
 use crate::report::{Format, num, to_json};
 use granbc::plot::{self, PlotSpec};
+use incline::scene::{MethodName, PresetName};
 use incline::{InclineError, Model, Profiles, RootRecord, Scalars, Scene, SolverRecord, SteadyFlows};
 use serde::Serialize;
 use solve::ode::Method;
@@ -63,14 +64,6 @@ pub struct Settings {
     pub mass_fraction: f64,
 }
 
-fn preset_name<T: std::fmt::Debug>(p: T) -> &'static str {
-    match format!("{p:?}").as_str() {
-        "Fast" => "fast",
-        "Accurate" => "accurate",
-        _ => "default",
-    }
-}
-
 impl Settings {
     /// The settings of a solver record.
     pub fn from_record(r: &SolverRecord) -> Self {
@@ -81,17 +74,19 @@ impl Settings {
                 initial_step,
                 max_steps,
             } => (
-                "dormand_prince",
+                MethodName::DormandPrince.as_str(),
                 Some(rtol),
                 Some(atol),
                 initial_step,
                 None,
                 max_steps,
             ),
-            Method::Rk4 { step, max_steps } => ("rk4", None, None, None, Some(step), max_steps),
+            Method::Rk4 { step, max_steps } => {
+                (MethodName::Rk4.as_str(), None, None, None, Some(step), max_steps)
+            }
         };
         Settings {
-            preset: preset_name(r.preset),
+            preset: r.preset.as_str(),
             method,
             rtol,
             atol,
@@ -101,11 +96,11 @@ impl Settings {
             root_x_tol: r.root.x_tol,
             root_f_tol: r.root.f_tol,
             root_max_iterations: r.root.max_iterations,
-            xi_preset: preset_name(r.xi_preset),
+            xi_preset: PresetName::from_quad(r.xi_preset).as_str(),
             w_top_range: [r.w_range.0, r.w_range.1],
-            scan_points: r.scan_points,
-            scan_log: r.scan_log,
-            scan_stride: r.scan_stride,
+            scan_points: r.scan.points,
+            scan_log: r.scan.log,
+            scan_stride: r.scan.stride,
             scan_rtol: match r.scan_ode.method {
                 Method::DormandPrince { rtol, .. } if r.scan_ode != r.ode => Some(rtol),
                 _ => None,
@@ -203,7 +198,7 @@ fn no_flow_hint(model: &Model, e: &InclineError) -> Option<String> {
     };
     if phi_deg <= 0.0 {
         return Some(
-            "The vibration cannot hold this bed in a steady thermalized state in that range; widen solver.w_top_min / solver.w_top_max or change the vibration."
+            "The vibration cannot hold this bed in a steady thermalized state in that range; widen solver.scan.w_top_min / solver.scan.w_top_max or change the vibration."
                 .into(),
         );
     }
@@ -211,7 +206,7 @@ fn no_flow_hint(model: &Model, e: &InclineError) -> Option<String> {
     let tol = incline::range::TOLERANCE_DEG;
     Some(match incline::range::steady_range(model, phi_deg) {
         Some(r) if (r.lo..=r.hi).contains(&phi_deg) => format!(
-            "Flows at neighbouring inclinations exist (steady range at this hold-up about [{:.2}, {:.2}] deg, walking from phi in {step} deg steps and bisecting to {tol} deg); widen solver.w_top_min / solver.w_top_max or raise solver.scan_points.",
+            "Flows at neighbouring inclinations exist (steady range at this hold-up about [{:.2}, {:.2}] deg, walking from phi in {step} deg steps and bisecting to {tol} deg); widen solver.scan.w_top_min / solver.scan.w_top_max or raise solver.scan.points.",
             r.lo, r.hi,
         ),
         Some(r) => format!(

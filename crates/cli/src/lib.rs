@@ -49,6 +49,13 @@
 //! // An unknown key is refused and named with its full path.
 //! let err = parse_scene::<Incline>("[material]\ne = 0.9\ne_w = 0.9\nnu_max = 0.6\n").unwrap_err();
 //! assert_eq!(err.key(), Some("material.nu_max"));
+//!
+//! // Solver settings are grouped: the flat keys of the old layout are unknown keys.
+//! let old = parse_scene::<Incline>("[solver]\nscan_points = 20\n").unwrap_err();
+//! assert_eq!(old.key(), Some("solver.scan_points"));
+//! let text = "[material]\ne = 0.9\ne_w = 0.9\n[base]\ntheta = 0.5\n[flow]\nm_t = 5.0\n\
+//!             [solver.scan]\npoints = 20\n[solver.ode]\nrtol = 1e-7\n";
+//! assert_eq!(parse_scene::<Incline>(text)?.scene.solver.scan.points, Some(20));
 //! # Ok::<(), granbc_cli::CliError>(())
 //! ```
 

@@ -337,7 +337,7 @@ fn branch_continuation() -> ContinuationConfig {
 }
 
 impl HoldupBranchConfig {
-    /// The model's w_top scan range (`solver.w_top_min`, `solver.w_top_max`, as
+    /// The model's w_top scan range (`solver.scan.w_top_min`, `solver.scan.w_top_max`, as
     /// [`Model::solve`] scans), m_t in [0, `flow.m_max`], the start at the scene's prescribed
     /// w_top or else the geometric middle of the range, fold_tol 1e-5, and the continuation
     /// settings: arclength steps (first, smallest, largest) 0.05 / 1e-6 / 1 in (ln w_top, m_t)

@@ -119,7 +119,7 @@ fn base_supply(
 
 /// The relative residual of the global energy balance alone (module docs),
 /// (F − D + M₁v + ∫Su' dY − ∫Γ dY)/scale with the integrals the ODE carries: the cheap test
-/// [`Model::solve`] applies to every solution it returns (see `solver.energy_tolerance`).
+/// [`Model::solve`] applies to every solution it returns (see `solver.checks.energy_tolerance`).
 ///
 /// # Errors
 /// Closure or boundary errors at the base state.

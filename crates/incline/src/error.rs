@@ -138,15 +138,15 @@ pub enum InclineError {
         reason: Box<Rejection<InclineError>>,
     },
     /// A root of the shooting residual that fails the global energy balance (the relative
-    /// residual of `crate::checks::energy_residual` exceeds `solver.energy_tolerance`): an
+    /// residual of `crate::checks::energy_residual` exceeds `solver.checks.energy_tolerance`): an
     /// artefact of the integration, not a steady flow.
     #[error(
-        "fails the global energy balance: relative residual {residual:e} > solver.energy_tolerance = {tolerance:e} at w_top = {w_top} (an integration artefact, not a steady flow)"
+        "fails the global energy balance: relative residual {residual:e} > solver.checks.energy_tolerance = {tolerance:e} at w_top = {w_top} (an integration artefact, not a steady flow)"
     )]
     EnergyBalance {
         /// The relative residual.
         residual: f64,
-        /// `solver.energy_tolerance`.
+        /// `solver.checks.energy_tolerance`.
         tolerance: f64,
         /// The free-surface temperature of the root.
         w_top: f64,

@@ -139,9 +139,9 @@ impl Model {
             "scan: w_top in [{}, {}], {} {} points, every {} first, halved where a root may hide; {scan_tol}",
             r.w_range.0,
             r.w_range.1,
-            r.scan_points,
-            if r.scan_log { "log-spaced" } else { "uniform" },
-            r.scan_stride
+            r.scan.points,
+            if r.scan.log { "log-spaced" } else { "uniform" },
+            r.scan.stride
         );
         let _ = writeln!(
             out,

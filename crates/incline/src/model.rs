@@ -43,7 +43,7 @@ use solve::root::{RootConfig, ScanConfig};
 use solve::shooting::{Ladder, ShootingConfig};
 
 use crate::InclineError;
-use crate::scene::{MethodName, PresetName, Scene, Target};
+use crate::scene::{Scene, Target};
 
 /// Number of state components of the column ODE (module docs).
 pub const N_STATE: usize = 10;
@@ -57,7 +57,7 @@ const X_GUARD: f64 = 23.025_850_929_840_457;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SolverRecord {
     /// The preset named in the scene.
-    pub preset: PresetName,
+    pub preset: crate::scene::PresetName,
     /// The ODE method and tolerances.
     pub ode: OdeConfig,
     /// The root-finder settings.
@@ -66,12 +66,9 @@ pub struct SolverRecord {
     pub xi_preset: geometry::quad::Preset,
     /// The w_top range scanned for brackets.
     pub w_range: (f64, f64),
-    /// Scan points.
-    pub scan_points: usize,
-    /// Log-spaced scan.
-    pub scan_log: bool,
-    /// First-pass stride of the adaptive scan (1: every point).
-    pub scan_stride: usize,
+    /// The bracket scan: points, first-pass stride (1: every point), log spacing, bend
+    /// (`solve::shooting::ScanStage::preset` with the scene's `solver.scan` overrides).
+    pub scan: ScanConfig,
     /// The ODE settings of the scan shots (brackets are refined with `ode`).
     pub scan_ode: OdeConfig,
     /// The ξ-quadrature preset of the scan shots' base conditions: the preset's, except
@@ -186,42 +183,8 @@ impl Model {
         let scan_boundary =
             BumpyBoundary::with_preset(parts.wall, parts.e_w, parts.vibration, scan_xi_preset)?
                 .with_closure(parts.closure);
-        let mut ode = OdeConfig::preset(preset.solve());
-        let base_steps = match ode.method {
-            Method::DormandPrince { max_steps, .. } | Method::Rk4 { max_steps, .. } => max_steps,
-        };
-        let max_steps = s.max_steps.unwrap_or(base_steps);
-        ode.method = match (s.method, ode.method) {
-            (Some(MethodName::Rk4), _) => Method::Rk4 {
-                step: s.step.unwrap_or(match preset {
-                    PresetName::Fast => 0.05,
-                    PresetName::Default => 0.01,
-                    PresetName::Accurate => 0.002,
-                }),
-                max_steps: s.max_steps.unwrap_or(10_000_000),
-            },
-            (
-                _,
-                Method::DormandPrince {
-                    rtol, initial_step, ..
-                },
-            ) => {
-                let rtol = s.rtol.unwrap_or(rtol);
-                Method::DormandPrince {
-                    rtol,
-                    // The state holds O(1) logits and logarithms and integrals that start at 0
-                    // and grow to O(1) or more: an absolute tolerance equal to rtol controls
-                    // them relative to their eventual size, not to their tiny values near the
-                    // free surface (1.7x fewer steps at the same accuracy of β, ṁ, w_top:
-                    // docs/performance.md).
-                    atol: s.atol.unwrap_or(rtol),
-                    initial_step,
-                    max_steps,
-                }
-            }
-            (_, m) => m,
-        };
-        ode.validate()?;
+        let ode = s.ode.config(preset)?;
+        let stage = s.scan.stage(preset)?;
         let scan_ode = match ode.method {
             Method::DormandPrince {
                 rtol,
@@ -230,8 +193,8 @@ impl Model {
                 max_steps,
             } => OdeConfig {
                 method: Method::DormandPrince {
-                    rtol: rtol.max(s.scan_rtol),
-                    atol: atol.max(s.scan_rtol),
+                    rtol: rtol.max(stage.rtol),
+                    atol: atol.max(stage.rtol),
                     initial_step,
                     max_steps,
                 },
@@ -240,11 +203,7 @@ impl Model {
             Method::Rk4 { .. } => ode,
         };
         scan_ode.validate()?;
-        let mut root = RootConfig::preset(preset.solve());
-        if let Some(t) = s.root_x_tol {
-            root.x_tol = t;
-        }
-        root.validate()?;
+        let root = s.root.config(preset)?;
         let phi = parts.phi;
         // The refinement ladder where the scan's tolerances differ from the preset's.
         let ladder = match (scan_ode.method, ode.method) {
@@ -255,17 +214,7 @@ impl Model {
             }
             _ => None,
         };
-        let shooting = ShootingConfig::new(
-            (s.w_top_min, s.w_top_max),
-            ScanConfig {
-                points: s.scan_points,
-                stride: s.scan_stride,
-                log: s.scan_log,
-                bend: crate::solution::SCAN_BEND,
-            },
-            root,
-            ladder,
-        );
+        let shooting = ShootingConfig::new(s.scan.range(), stage.scan, root, ladder);
         Ok(Model {
             scene: scene.clone(),
             closure: parts.closure,
@@ -284,12 +233,10 @@ impl Model {
                 root,
                 xi_preset: preset.quad(),
                 scan_xi_preset,
-                w_range: (s.w_top_min, s.w_top_max),
-                scan_points: s.scan_points,
-                scan_log: s.scan_log,
-                scan_stride: s.scan_stride,
+                w_range: s.scan.range(),
+                scan: stage.scan,
                 scan_ode,
-                energy_tolerance: s.energy_tolerance,
+                energy_tolerance: s.checks.energy_tolerance,
                 nu_top: scene.flow.nu_top,
                 mass_fraction: scene.flow.mass_fraction,
             },
@@ -375,12 +322,12 @@ impl Model {
     }
 
     /// Largest depth integrated for a free-surface temperature `w_top` and hold-up target
-    /// `mass`: the scene's `solver.max_depth`, else 100 times the depth an isothermal column
+    /// `mass`: the scene's `solver.ode.max_depth`, else 100 times the depth an isothermal column
     /// at w_top needs, (w²/cos φ)·ln(1 + m cos φ/(ν_top w²)) + m/ν_m (a temperature rising
     /// downward lengthens the scale height; the factor 100 is a margin, the integrator's
     /// adaptive steps make it cheap).
     pub fn max_depth(&self, w_top: f64, mass: f64) -> f64 {
-        if let Some(d) = self.scene.solver.max_depth {
+        if let Some(d) = self.scene.solver.ode.max_depth {
             return d;
         }
         let w2 = w_top * w_top;

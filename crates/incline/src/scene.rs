@@ -4,11 +4,23 @@
 //! and names the offending key and its allowed range, and [`crate::Model::new`] assembles the
 //! validated closure, bumpy boundary and solver settings. No file format is chosen here: the
 //! CLI reads and writes scenes.
+//!
+//! Layout: `[material]`, `[base]`, `[vibration.statistical]` or `[vibration.harmonic]`
+//! ([`VibrationSpec`], from `boundary::spec`), `[flow]`, `[solver]` with the groups
+//! `[solver.ode]`, `[solver.root]`, `[solver.scan]`, `[solver.checks]` ([`SolverSettings`]),
+//! and `[profile]`. Each group validates itself and names its keys.
 
-use boundary::BoundaryError;
-use boundary::vibration::{Harmonic, HarmonicAxis, Vibration, VibrationStats};
+use boundary::spec::SpecError;
+use boundary::vibration::Vibration;
 use geometry::{BumpyWall, GeometryError};
 use serde::{Deserialize, Serialize};
+use solve::ode::{Method, OdeConfig};
+use solve::root::RootConfig;
+use solve::shooting::ScanStage;
+
+/// The vibration spec lives in `boundary` (every application keeps it at the scene key
+/// `vibration`); re-exported so that `incline::scene::StatisticalVibration` keeps working.
+pub use boundary::spec::{AxisMotion, HarmonicVibration, StatisticalVibration, VibrationSpec};
 
 use crate::InclineError;
 
@@ -78,112 +90,6 @@ pub struct Base {
     pub sigma: Option<f64>,
 }
 
-/// The vibration of the base (§3.3), as in `boundary::vibration`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum VibrationSpec {
-    /// Statistical description: α, energy fractions, off-diagonal ratios.
-    Statistical(StatisticalVibration),
-    /// Harmonic motion of the three axes, eqs. (3.33)–(3.34).
-    Harmonic(HarmonicVibration),
-}
-
-impl Default for VibrationSpec {
-    /// No vibration (α = 0).
-    fn default() -> Self {
-        VibrationSpec::Statistical(StatisticalVibration {
-            alpha: 0.0,
-            ..StatisticalVibration::default()
-        })
-    }
-}
-
-/// α (3.39), V_t², V_n², V_τ² (3.40)–(3.41) and b_ij = B_ij/V²; the fractions default to the
-/// isotropic 1, 1, 1 and the b_ij to 0. `zeta_deg` (phase between tangential and normal
-/// motion, Fig. 3.5) sets b₁₂ = V_tV_n cos ζ instead of `b12`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct StatisticalVibration {
-    /// α = V/√(σg) ≥ 0.
-    pub alpha: f64,
-    /// V_t².
-    #[serde(default = "one")]
-    pub vt2: f64,
-    /// V_n².
-    #[serde(default = "one")]
-    pub vn2: f64,
-    /// V_τ².
-    #[serde(default = "one")]
-    pub vtau2: f64,
-    /// b₁₂ = B₁₂/V².
-    #[serde(default)]
-    pub b12: f64,
-    /// b₁₃ = B₁₃/V².
-    #[serde(default)]
-    pub b13: f64,
-    /// b₂₃ = B₂₃/V² (must be 0, §4.2).
-    #[serde(default)]
-    pub b23: f64,
-    /// Phase ζ = ζ₁ − ζ₂ (degrees): b₁₂ = V_tV_n cos ζ (text after (4.20)).
-    #[serde(default)]
-    pub zeta_deg: Option<f64>,
-}
-
-fn one() -> f64 {
-    1.0
-}
-
-impl Default for StatisticalVibration {
-    fn default() -> Self {
-        Self {
-            alpha: 0.0,
-            vt2: 1.0,
-            vn2: 1.0,
-            vtau2: 1.0,
-            b12: 0.0,
-            b13: 0.0,
-            b23: 0.0,
-            zeta_deg: None,
-        }
-    }
-}
-
-/// Harmonic vibration, eqs. (3.33), (3.34), (3.39).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct HarmonicVibration {
-    /// Tangential (x₁) axis.
-    pub t: AxisMotion,
-    /// Normal (x₂) axis.
-    pub n: AxisMotion,
-    /// Transverse (x₃) axis.
-    pub tau: AxisMotion,
-    /// Base angular frequency ω > 0.
-    pub omega: f64,
-    /// Flow-particle diameter σ > 0 (same length unit as the amplitudes).
-    pub sigma: f64,
-    /// Gravity g > 0 (consistent units).
-    pub g: f64,
-}
-
-/// One axis of a harmonic vibration: ẋ_i = A_i n_i ω sin(n_i ω t + ζ_i).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct AxisMotion {
-    /// Amplitude A_i ≥ 0.
-    pub amplitude: f64,
-    /// Frequency multiple n_i ≥ 1 (default 1).
-    #[serde(default = "one_u32")]
-    pub multiple: u32,
-    /// Phase ζ_i (degrees, default 0).
-    #[serde(default)]
-    pub phase_deg: f64,
-}
-
-fn one_u32() -> u32 {
-    1
-}
-
 /// Inclination and what fixes the flow: the hold-up m_t (4.23) or the free-surface
 /// temperature w_top (the modified procedure of Fig. 4.8). Exactly one of `m_t`, `w_top`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -247,6 +153,22 @@ impl PresetName {
             PresetName::Accurate => geometry::quad::Preset::Accurate,
         }
     }
+    /// The name in the scene format: `fast`, `default`, `accurate`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            PresetName::Fast => "fast",
+            PresetName::Default => "default",
+            PresetName::Accurate => "accurate",
+        }
+    }
+    /// The preset whose ξ-rule is `p` (the inverse of [`Self::quad`]).
+    pub fn from_quad(p: geometry::quad::Preset) -> Self {
+        match p {
+            geometry::quad::Preset::Fast => PresetName::Fast,
+            geometry::quad::Preset::Default => PresetName::Default,
+            geometry::quad::Preset::Accurate => PresetName::Accurate,
+        }
+    }
 }
 
 /// Integration method override.
@@ -259,56 +181,209 @@ pub enum MethodName {
     Rk4,
 }
 
-/// Solver preset and overrides (each `None` keeps the preset's value).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+impl MethodName {
+    /// The name in the scene format: `dormand_prince`, `rk4`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            MethodName::DormandPrince => "dormand_prince",
+            MethodName::Rk4 => "rk4",
+        }
+    }
+}
+
+/// Solver settings, grouped as in the scene file (`[solver]`, `[solver.ode]`, `[solver.root]`,
+/// `[solver.scan]`, `[solver.checks]`). A numerical-method setting left out (`None`) takes
+/// the value of the preset, which `solve` owns (`OdeConfig::preset`, `RootConfig::preset`,
+/// `solve::shooting::ScanStage::preset`); the physical search range of w_top and the
+/// acceptance test of a solution are this crate's.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SolverSettings {
-    /// The preset.
+    /// The accuracy preset of the whole solve (ODE, root finder, boundary ξ-rule).
     #[serde(default)]
     pub preset: PresetName,
-    /// Integration method.
+    /// The integration of the column (`solver.ode`).
+    #[serde(default)]
+    pub ode: OdeSettings,
+    /// The root finder (`solver.root`).
+    #[serde(default)]
+    pub root: RootSettings,
+    /// The bracket scan in w_top (`solver.scan`).
+    #[serde(default)]
+    pub scan: ScanSettings,
+    /// The acceptance test of a solution (`solver.checks`).
+    #[serde(default)]
+    pub checks: CheckSettings,
+}
+
+impl SolverSettings {
+    /// Checks every group ([`OdeSettings::validate`], [`RootSettings::validate`],
+    /// [`ScanSettings::validate`], [`CheckSettings::validate`]).
+    ///
+    /// # Errors
+    /// [`InclineError::OutOfRange`] naming the first key out of range (`solver.ode.rtol`, …).
+    pub fn validate(&self) -> Result<(), InclineError> {
+        self.ode.validate()?;
+        self.root.validate()?;
+        self.scan.validate()?;
+        self.checks.validate()
+    }
+}
+
+/// `[solver.ode]`: the integration of the column (each `None` keeps the preset's value).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OdeSettings {
+    /// Integration method (default: the preset's, Dormand–Prince).
     pub method: Option<MethodName>,
-    /// Relative tolerance (Dormand–Prince).
+    /// Relative tolerance (Dormand–Prince), (0, 1).
     pub rtol: Option<f64>,
-    /// Absolute tolerance (Dormand–Prince).
+    /// Absolute tolerance (Dormand–Prince), (0, 1); default: `rtol` (see [`Self::config`]).
     pub atol: Option<f64>,
-    /// Step in Y (RK4).
+    /// Step in Y (RK4), (0, 10].
     pub step: Option<f64>,
-    /// Step budget per integration.
+    /// Step budget per integration, [10, 1e8].
     pub max_steps: Option<usize>,
-    /// Root tolerance on w_top.
-    pub root_x_tol: Option<f64>,
-    /// Lower end of the w_top range searched for roots.
-    #[serde(default = "default_w_min")]
-    pub w_top_min: f64,
-    /// Upper end of the w_top range.
-    #[serde(default = "default_w_max")]
-    pub w_top_max: f64,
-    /// Points of the bracket scan in w_top.
-    #[serde(default = "default_scan_points")]
-    pub scan_points: usize,
-    /// Log-spaced scan (default true).
-    #[serde(default = "default_true")]
-    pub scan_log: bool,
-    /// The scan evaluates every `scan_stride`-th of the `scan_points` first and halves an
-    /// interval only where a root may hide in it (`solve::root::scan_adaptive`); 1 evaluates
-    /// every point; a stride beyond `scan_points` starts from the two ends. Default 8.
-    #[serde(default = "default_scan_stride")]
-    pub scan_stride: usize,
-    /// Relative (and absolute) tolerance of the scan shots (Dormand–Prince): the sign of the
-    /// residual needs few digits; brackets are refined at the preset's tolerances. Never
-    /// tighter than `rtol`. Default 1e-4.
-    #[serde(default = "default_scan_rtol")]
-    pub scan_rtol: f64,
-    /// A solution whose global energy balance (`checks::energy_residual`) is off by more than
-    /// this relative amount is rejected as an integration artefact (the balance holds to
-    /// ~1e3·rtol for Dormand–Prince; RK4 at h = 0.01 produced a false root with −0.40).
-    /// Default 1e-3.
-    #[serde(default = "default_energy_tolerance")]
-    pub energy_tolerance: f64,
-    /// Largest depth integrated (default: from the isothermal scale height, see
+    /// Largest depth integrated, (0, 1e12] (default: from the isothermal scale height, see
     /// [`crate::Model::max_depth`]).
     pub max_depth: Option<f64>,
+}
+
+impl OdeSettings {
+    /// Checks the overrides given.
+    ///
+    /// # Errors
+    /// [`InclineError::OutOfRange`] naming `solver.ode.<key>` and its range.
+    pub fn validate(&self) -> Result<(), InclineError> {
+        if let Some(r) = self.rtol {
+            check("solver.ode.rtol", r, r > 0.0 && r < 1.0, "(0, 1)")?;
+        }
+        if let Some(a) = self.atol {
+            check("solver.ode.atol", a, a > 0.0 && a < 1.0, "(0, 1)")?;
+        }
+        if let Some(h) = self.step {
+            check("solver.ode.step", h, h > 0.0 && h <= 10.0, "(0, 10]")?;
+        }
+        if let Some(n) = self.max_steps {
+            check(
+                "solver.ode.max_steps",
+                n as f64,
+                (10..=100_000_000).contains(&n),
+                "[10, 1e8]",
+            )?;
+        }
+        if let Some(d) = self.max_depth {
+            check("solver.ode.max_depth", d, d > 0.0 && d <= 1e12, "(0, 1e12]")?;
+        }
+        Ok(())
+    }
+
+    /// The ODE settings: `OdeConfig::preset(preset)` with the overrides. RK4 steps by
+    /// default 0.05 / 0.01 / 0.002 (in σ; fast / default / accurate) for at most 10⁷ steps;
+    /// Dormand–Prince takes atol = rtol unless `atol` is given.
+    ///
+    /// # Errors
+    /// [`InclineError::SolverConfig`] if the assembled settings are invalid.
+    pub fn config(&self, preset: PresetName) -> Result<OdeConfig, InclineError> {
+        let mut ode = OdeConfig::preset(preset.solve());
+        let base_steps = match ode.method {
+            Method::DormandPrince { max_steps, .. } | Method::Rk4 { max_steps, .. } => max_steps,
+        };
+        let max_steps = self.max_steps.unwrap_or(base_steps);
+        ode.method = match (self.method, ode.method) {
+            (Some(MethodName::Rk4), _) => Method::Rk4 {
+                step: self.step.unwrap_or(match preset {
+                    PresetName::Fast => 0.05,
+                    PresetName::Default => 0.01,
+                    PresetName::Accurate => 0.002,
+                }),
+                max_steps: self.max_steps.unwrap_or(10_000_000),
+            },
+            (
+                _,
+                Method::DormandPrince {
+                    rtol, initial_step, ..
+                },
+            ) => {
+                let rtol = self.rtol.unwrap_or(rtol);
+                Method::DormandPrince {
+                    rtol,
+                    // The state holds O(1) logits and logarithms and integrals that start at 0
+                    // and grow to O(1) or more: an absolute tolerance equal to rtol controls
+                    // them relative to their eventual size, not to their tiny values near the
+                    // free surface (1.7x fewer steps at the same accuracy of β, ṁ, w_top:
+                    // docs/performance.md).
+                    atol: self.atol.unwrap_or(rtol),
+                    initial_step,
+                    max_steps,
+                }
+            }
+            (_, m) => m,
+        };
+        ode.validate()?;
+        Ok(ode)
+    }
+}
+
+/// `[solver.root]`: the root finder on w_top (`None` keeps the preset's value).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RootSettings {
+    /// Root tolerance on w_top, (0, 1) (`RootConfig::x_tol`).
+    pub x_tol: Option<f64>,
+}
+
+impl RootSettings {
+    /// Checks the override given.
+    ///
+    /// # Errors
+    /// [`InclineError::OutOfRange`] naming `solver.root.x_tol` and its range.
+    pub fn validate(&self) -> Result<(), InclineError> {
+        if let Some(t) = self.x_tol {
+            check("solver.root.x_tol", t, t > 0.0 && t < 1.0, "(0, 1)")?;
+        }
+        Ok(())
+    }
+
+    /// `RootConfig::preset(preset)` with the override.
+    ///
+    /// # Errors
+    /// [`InclineError::SolverConfig`] if the assembled settings are invalid.
+    pub fn config(&self, preset: PresetName) -> Result<RootConfig, InclineError> {
+        let mut root = RootConfig::preset(preset.solve());
+        if let Some(t) = self.x_tol {
+            root.x_tol = t;
+        }
+        root.validate()?;
+        Ok(root)
+    }
+}
+
+/// `[solver.scan]`: the bracket scan in w_top. The range is physics (where steady flows are
+/// looked for); points, stride and the scan tolerance are numerics (`None`: the preset's,
+/// `solve::shooting::ScanStage::preset`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScanSettings {
+    /// Lower end of the w_top range searched for roots, (0, 1000] (default 1e-6).
+    #[serde(default = "default_w_min")]
+    pub w_top_min: f64,
+    /// Upper end of the w_top range, (w_top_min, 1000] (default 20).
+    #[serde(default = "default_w_max")]
+    pub w_top_max: f64,
+    /// Log-spaced scan (default true: the range spans decades).
+    #[serde(default = "default_true")]
+    pub log: bool,
+    /// Points of the bracket scan in w_top, [2, 10000] (preset: 72).
+    pub points: Option<usize>,
+    /// The scan evaluates every `stride`-th of the `points` first and halves an interval only
+    /// where a root may hide in it (`solve::root::scan_adaptive`); 1 evaluates every point; a
+    /// stride beyond `points` starts from the two ends. [1, 10000] (preset: 8).
+    pub stride: Option<usize>,
+    /// Relative (and absolute) tolerance of the scan shots (Dormand–Prince): the sign of the
+    /// residual needs few digits; brackets are refined at the preset's tolerances. Never
+    /// tighter than `solver.ode.rtol`. (0, 1e-3] (preset: 1e-4).
+    pub rtol: Option<f64>,
 }
 
 fn default_w_min() -> f64 {
@@ -317,41 +392,126 @@ fn default_w_min() -> f64 {
 fn default_w_max() -> f64 {
     20.0
 }
-fn default_scan_points() -> usize {
-    72
-}
-fn default_scan_stride() -> usize {
-    8
-}
-fn default_scan_rtol() -> f64 {
-    1e-4
-}
-fn default_energy_tolerance() -> f64 {
-    1e-3
-}
 fn default_true() -> bool {
     true
 }
 
-impl Default for SolverSettings {
+impl Default for ScanSettings {
     fn default() -> Self {
         Self {
-            preset: PresetName::Default,
-            method: None,
-            rtol: None,
-            atol: None,
-            step: None,
-            max_steps: None,
-            root_x_tol: None,
             w_top_min: default_w_min(),
             w_top_max: default_w_max(),
-            scan_points: default_scan_points(),
-            scan_log: true,
-            scan_stride: default_scan_stride(),
-            scan_rtol: default_scan_rtol(),
-            energy_tolerance: default_energy_tolerance(),
-            max_depth: None,
+            log: true,
+            points: None,
+            stride: None,
+            rtol: None,
         }
+    }
+}
+
+impl ScanSettings {
+    /// Checks the range and the overrides given.
+    ///
+    /// # Errors
+    /// [`InclineError::OutOfRange`] naming `solver.scan.<key>` and its range.
+    pub fn validate(&self) -> Result<(), InclineError> {
+        check(
+            "solver.scan.w_top_min",
+            self.w_top_min,
+            self.w_top_min > 0.0 && self.w_top_min <= 1e3,
+            "(0, 1000]",
+        )?;
+        check(
+            "solver.scan.w_top_max",
+            self.w_top_max,
+            self.w_top_max > self.w_top_min && self.w_top_max <= 1e3,
+            "(solver.scan.w_top_min, 1000]",
+        )?;
+        if let Some(n) = self.points {
+            check(
+                "solver.scan.points",
+                n as f64,
+                (2..=10_000).contains(&n),
+                "[2, 10000]",
+            )?;
+        }
+        if let Some(k) = self.stride {
+            check(
+                "solver.scan.stride",
+                k as f64,
+                (1..=10_000).contains(&k),
+                "[1, 10000]",
+            )?;
+        }
+        if let Some(r) = self.rtol {
+            check("solver.scan.rtol", r, r > 0.0 && r <= 1e-3, "(0, 1e-3]")?;
+        }
+        Ok(())
+    }
+
+    /// The w_top range scanned.
+    pub fn range(&self) -> (f64, f64) {
+        (self.w_top_min, self.w_top_max)
+    }
+
+    /// The scan stage: `ScanStage::preset(preset)` with `log` and the overrides.
+    ///
+    /// # Errors
+    /// [`InclineError::SolverConfig`] if the assembled settings are invalid.
+    pub fn stage(&self, preset: PresetName) -> Result<ScanStage, InclineError> {
+        let mut stage = ScanStage::preset(preset.solve());
+        stage.scan.log = self.log;
+        if let Some(n) = self.points {
+            stage.scan.points = n;
+        }
+        if let Some(k) = self.stride {
+            stage.scan.stride = k;
+        }
+        if let Some(r) = self.rtol {
+            stage.rtol = r;
+        }
+        stage.validate()?;
+        Ok(stage)
+    }
+}
+
+/// `[solver.checks]`: the acceptance test of a solution.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CheckSettings {
+    /// A solution whose global energy balance (`checks::energy_residual`) is off by more than
+    /// this relative amount is rejected as an integration artefact (the balance holds to
+    /// ~1e3·rtol for Dormand–Prince; RK4 at h = 0.01 produced a false root with −0.40).
+    /// (0, 1], default 1e-3.
+    #[serde(default = "default_energy_tolerance")]
+    pub energy_tolerance: f64,
+}
+
+fn default_energy_tolerance() -> f64 {
+    1e-3
+}
+
+impl Default for CheckSettings {
+    fn default() -> Self {
+        Self {
+            energy_tolerance: default_energy_tolerance(),
+        }
+    }
+}
+
+impl CheckSettings {
+    /// Checks the tolerance.
+    ///
+    /// # Errors
+    /// [`InclineError::OutOfRange`] naming `solver.checks.energy_tolerance` and its range.
+    pub fn validate(&self) -> Result<(), InclineError> {
+        check(
+            "solver.checks.energy_tolerance",
+            self.energy_tolerance,
+            self.energy_tolerance > 0.0 && self.energy_tolerance <= 1.0,
+            "(0, 1]",
+        )
+        .map(|_| ())
     }
 }
 
@@ -419,6 +579,106 @@ pub(crate) fn check_holdup(m_t: f64) -> Result<f64, InclineError> {
     check("flow.m_t", m_t, m_t > 0.0 && m_t <= 1e3, "(0, 1000]")
 }
 
+impl Material {
+    /// Checks e, e_w and ν_m and builds the closure and the restitution.
+    ///
+    /// # Errors
+    /// [`InclineError::OutOfRange`] naming `material.<key>` and its range.
+    pub fn validate(&self) -> Result<(kinetic::JenkinsRichman, kinetic::Restitution), InclineError> {
+        let m = self;
+        check("material.e", m.e, m.e > 0.0 && m.e <= 1.0, "(0, 1]")?;
+        check("material.e_w", m.e_w, m.e_w > 0.0 && m.e_w <= 1.0, "(0, 1]")?;
+        check("material.nu_m", m.nu_m, m.nu_m > 0.0 && m.nu_m < 1.0, "(0, 1)")?;
+        Ok((
+            kinetic::JenkinsRichman::new(m.nu_m)?,
+            kinetic::Restitution::new(m.e)?,
+        ))
+    }
+}
+
+impl Flow {
+    /// Checks φ, ν_top (below ν_m/2 for the packing limit `nu_m`), the mass fraction and the
+    /// target; returns the target.
+    ///
+    /// # Errors
+    /// [`InclineError::OutOfRange`] naming `flow.<key>` and its range;
+    /// [`InclineError::KeyChoice`] unless exactly one of `m_t`, `w_top` is given.
+    pub fn validate(&self, nu_m: f64) -> Result<Target, InclineError> {
+        let f = self;
+        check_phi_deg(f.phi_deg)?;
+        check(
+            "flow.nu_top",
+            f.nu_top,
+            f.nu_top > 0.0 && f.nu_top <= 1e-2,
+            "(0, 1e-2]",
+        )?;
+        if f.nu_top >= 0.5 * nu_m {
+            return Err(InclineError::OutOfRange {
+                key: "flow.nu_top",
+                value: f.nu_top,
+                range: "(0, nu_m/2)",
+            });
+        }
+        check(
+            "flow.mass_fraction",
+            f.mass_fraction,
+            f.mass_fraction >= 0.5 && f.mass_fraction < 1.0,
+            "[0.5, 1)",
+        )?;
+        match (f.m_t, f.w_top) {
+            (Some(mt), None) => Ok(Target::Holdup(check_holdup(mt)?)),
+            (None, Some(w)) => {
+                let w_top = check("flow.w_top", w, w > 0.0 && w <= 1e3, "(0, 1000]")?;
+                let m_max = check(
+                    "flow.m_max",
+                    f.m_max,
+                    f.m_max > 0.0 && f.m_max <= 1e4,
+                    "(0, 10000]",
+                )?;
+                Ok(Target::TopTemperature { w_top, m_max })
+            }
+            _ => Err(InclineError::KeyChoice {
+                keys: "flow.m_t, flow.w_top",
+                reason: "give exactly one",
+            }),
+        }
+    }
+}
+
+impl ProfileGrid {
+    /// Checks the grid.
+    ///
+    /// # Errors
+    /// [`InclineError::OutOfRange`] naming `profile.<key>` and its range.
+    pub fn validate(&self) -> Result<(), InclineError> {
+        check(
+            "profile.points",
+            self.points as f64,
+            (2..=100_000).contains(&self.points),
+            "[2, 100000]",
+        )?;
+        if let Some(y) = self.y_max {
+            check("profile.y_max", y, y > 0.0, "(0, inf)")?;
+        }
+        Ok(())
+    }
+}
+
+/// The vibration of a Chapter 4 base: the spec's ([`VibrationSpec::to_vibration`]) with
+/// B₂₃ = 0 (§4.2: the N–τ moment would drive a transverse flow the column does not have).
+///
+/// # Errors
+/// The spec's errors under their scene keys; [`InclineError::B23NonZero`].
+pub fn chapter4_vibration(spec: &VibrationSpec) -> Result<Vibration, InclineError> {
+    let vibration = spec.to_vibration()?;
+    let b23 = vibration.b()[1][2];
+    // Round-off of a harmonic phase difference of 90° (cos = 6e-17) is not a B₂₃.
+    if b23.abs() > 1e-12 * vibration.trace() {
+        return Err(InclineError::B23NonZero { b23 });
+    }
+    Ok(vibration)
+}
+
 impl Scene {
     /// A scene with a θ-base, statistical vibration and the hold-up m_t, every other setting
     /// default.
@@ -454,7 +714,10 @@ impl Scene {
         }
     }
 
-    /// Checks every value of the scene; the error names the key and its allowed range.
+    /// Checks every value of the scene, group by group ([`Material::validate`],
+    /// [`Base::wall`], [`chapter4_vibration`], [`Flow::validate`],
+    /// [`SolverSettings::validate`], [`ProfileGrid::validate`]); the error names the key and
+    /// its allowed range.
     ///
     /// # Errors
     /// [`InclineError::OutOfRange`], [`InclineError::KeyChoice`],
@@ -466,142 +729,32 @@ impl Scene {
 
     /// The validated parts: closure, restitution, wall, e_w, vibration, φ (radians), target.
     pub(crate) fn parts(&self) -> Result<Parts, InclineError> {
-        let m = &self.material;
-        check("material.e", m.e, m.e > 0.0 && m.e <= 1.0, "(0, 1]")?;
-        check("material.e_w", m.e_w, m.e_w > 0.0 && m.e_w <= 1.0, "(0, 1]")?;
-        check("material.nu_m", m.nu_m, m.nu_m > 0.0 && m.nu_m < 1.0, "(0, 1)")?;
-        let closure = kinetic::JenkinsRichman::new(m.nu_m)?;
-        let e = kinetic::Restitution::new(m.e)?;
-        let wall = self.wall()?;
-        let vibration = self.vibration()?;
-        let b23 = vibration.b()[1][2];
-        // Round-off of a harmonic phase difference of 90° (cos = 6e-17) is not a B₂₃.
-        if b23.abs() > 1e-12 * vibration.trace() {
-            return Err(InclineError::B23NonZero { b23 });
-        }
-        let f = &self.flow;
-        check_phi_deg(f.phi_deg)?;
-        check(
-            "flow.nu_top",
-            f.nu_top,
-            f.nu_top > 0.0 && f.nu_top <= 1e-2,
-            "(0, 1e-2]",
-        )?;
-        if f.nu_top >= 0.5 * m.nu_m {
-            return Err(InclineError::OutOfRange {
-                key: "flow.nu_top",
-                value: f.nu_top,
-                range: "(0, nu_m/2)",
-            });
-        }
-        check(
-            "flow.mass_fraction",
-            f.mass_fraction,
-            f.mass_fraction >= 0.5 && f.mass_fraction < 1.0,
-            "[0.5, 1)",
-        )?;
-        let target = match (f.m_t, f.w_top) {
-            (Some(mt), None) => Target::Holdup(check_holdup(mt)?),
-            (None, Some(w)) => {
-                let w_top = check("flow.w_top", w, w > 0.0 && w <= 1e3, "(0, 1000]")?;
-                let m_max = check(
-                    "flow.m_max",
-                    f.m_max,
-                    f.m_max > 0.0 && f.m_max <= 1e4,
-                    "(0, 10000]",
-                )?;
-                Target::TopTemperature { w_top, m_max }
-            }
-            _ => {
-                return Err(InclineError::KeyChoice {
-                    keys: "flow.m_t, flow.w_top",
-                    reason: "give exactly one",
-                });
-            }
-        };
-        let s = &self.solver;
-        if let Some(r) = s.rtol {
-            check("solver.rtol", r, r > 0.0 && r < 1.0, "(0, 1)")?;
-        }
-        if let Some(a) = s.atol {
-            check("solver.atol", a, a > 0.0 && a < 1.0, "(0, 1)")?;
-        }
-        if let Some(h) = s.step {
-            check("solver.step", h, h > 0.0 && h <= 10.0, "(0, 10]")?;
-        }
-        if let Some(n) = s.max_steps {
-            check(
-                "solver.max_steps",
-                n as f64,
-                (10..=100_000_000).contains(&n),
-                "[10, 1e8]",
-            )?;
-        }
-        if let Some(t) = s.root_x_tol {
-            check("solver.root_x_tol", t, t > 0.0 && t < 1.0, "(0, 1)")?;
-        }
-        check(
-            "solver.w_top_min",
-            s.w_top_min,
-            s.w_top_min > 0.0 && s.w_top_min <= 1e3,
-            "(0, 1000]",
-        )?;
-        check(
-            "solver.w_top_max",
-            s.w_top_max,
-            s.w_top_max > s.w_top_min && s.w_top_max <= 1e3,
-            "(w_top_min, 1000]",
-        )?;
-        check(
-            "solver.scan_points",
-            s.scan_points as f64,
-            (2..=10_000).contains(&s.scan_points),
-            "[2, 10000]",
-        )?;
-        check(
-            "solver.scan_stride",
-            s.scan_stride as f64,
-            (1..=10_000).contains(&s.scan_stride),
-            "[1, 10000]",
-        )?;
-        check(
-            "solver.scan_rtol",
-            s.scan_rtol,
-            s.scan_rtol > 0.0 && s.scan_rtol <= 1e-3,
-            "(0, 1e-3]",
-        )?;
-        check(
-            "solver.energy_tolerance",
-            s.energy_tolerance,
-            s.energy_tolerance > 0.0 && s.energy_tolerance <= 1.0,
-            "(0, 1]",
-        )?;
-        if let Some(d) = s.max_depth {
-            check("solver.max_depth", d, d > 0.0 && d <= 1e12, "(0, 1e12]")?;
-        }
-        let p = &self.profile;
-        check(
-            "profile.points",
-            p.points as f64,
-            (2..=100_000).contains(&p.points),
-            "[2, 100000]",
-        )?;
-        if let Some(y) = p.y_max {
-            check("profile.y_max", y, y > 0.0, "(0, inf)")?;
-        }
+        let (closure, e) = self.material.validate()?;
+        let wall = self.base.wall()?;
+        let vibration = chapter4_vibration(&self.vibration)?;
+        let target = self.flow.validate(self.material.nu_m)?;
+        self.solver.validate()?;
+        self.profile.validate()?;
         Ok(Parts {
             closure,
             e,
             wall,
-            e_w: m.e_w,
+            e_w: self.material.e_w,
             vibration,
-            phi: f.phi_deg.to_radians(),
+            phi: self.flow.phi_deg.to_radians(),
             target,
         })
     }
+}
 
-    fn wall(&self) -> Result<BumpyWall, InclineError> {
-        let b = &self.base;
+impl Base {
+    /// Checks the base keys and builds the bumpy wall.
+    ///
+    /// # Errors
+    /// [`InclineError::OutOfRange`] naming `base.<key>`; [`InclineError::KeyChoice`] for a
+    /// mixture of the θ and the sphere forms.
+    pub fn wall(&self) -> Result<BumpyWall, InclineError> {
+        let b = self;
         match (b.theta, b.d, b.s, b.sigma) {
             (Some(theta), None, None, None) => {
                 check(
@@ -637,88 +790,20 @@ impl Scene {
             }),
         }
     }
-
-    fn vibration(&self) -> Result<Vibration, InclineError> {
-        match self.vibration {
-            VibrationSpec::Statistical(v) => {
-                let b12 = match v.zeta_deg {
-                    Some(z) => {
-                        if v.b12 != 0.0 {
-                            return Err(InclineError::KeyChoice {
-                                keys: "vibration.statistical.b12, vibration.statistical.zeta_deg",
-                                reason: "give at most one (b12 = V_t V_n cos zeta)",
-                            });
-                        }
-                        check("vibration.statistical.zeta_deg", z, true, "finite")?;
-                        (v.vt2.max(0.0) * v.vn2.max(0.0)).sqrt() * z.to_radians().cos()
-                    }
-                    None => v.b12,
-                };
-                Vibration::from_statistics(VibrationStats {
-                    alpha: v.alpha,
-                    vt2: v.vt2,
-                    vn2: v.vn2,
-                    vtau2: v.vtau2,
-                    b12,
-                    b13: v.b13,
-                    b23: v.b23,
-                })
-                .map_err(vibration_error)
-            }
-            VibrationSpec::Harmonic(h) => {
-                let axis = |a: AxisMotion| HarmonicAxis {
-                    amplitude: a.amplitude,
-                    multiple: a.multiple,
-                    phase: a.phase_deg.to_radians(),
-                };
-                Vibration::from_harmonic(Harmonic {
-                    axes: [axis(h.t), axis(h.n), axis(h.tau)],
-                    omega: h.omega,
-                    sigma: h.sigma,
-                    g: h.g,
-                })
-                .map_err(vibration_error)
-            }
-        }
-    }
 }
 
-/// A vibration constructor's error with the scene key of the parameter it names (the
-/// boundary layer names parameters as the dissertation does).
-fn vibration_error(e: BoundaryError) -> InclineError {
-    match e {
-        BoundaryError::OutOfRange { name, value, range } => {
-            let key = match name {
-                "alpha" => "vibration.statistical.alpha",
-                "V_t^2" => "vibration.statistical.vt2",
-                "V_n^2" => "vibration.statistical.vn2",
-                "V_tau^2" => "vibration.statistical.vtau2",
-                "omega" => "vibration.harmonic.omega",
-                "sigma" => "vibration.harmonic.sigma",
-                "g" => "vibration.harmonic.g",
-                "b12" => "vibration.statistical.b12",
-                "b13" => "vibration.statistical.b13",
-                "b23" => "vibration.statistical.b23",
-                "A_1" => "vibration.harmonic.t.amplitude",
-                "A_2" => "vibration.harmonic.n.amplitude",
-                "A_3" => "vibration.harmonic.tau.amplitude",
-                "zeta_1" => "vibration.harmonic.t.phase_deg",
-                "zeta_2" => "vibration.harmonic.n.phase_deg",
-                "zeta_3" => "vibration.harmonic.tau.phase_deg",
-                "n_i" => "vibration.harmonic.*.multiple",
-                _ => "vibration",
-            };
-            InclineError::OutOfRange { key, value, range }
+/// A spec error under its scene key, as the scene's other errors (the same variants and
+/// messages as every other key).
+impl From<SpecError> for InclineError {
+    fn from(e: SpecError) -> Self {
+        match e {
+            SpecError::OutOfRange { key, value, range } => InclineError::OutOfRange { key, value, range },
+            SpecError::KeyChoice { keys, reason } => InclineError::KeyChoice { keys, reason },
+            SpecError::NotPositiveSemidefinite { min_minor } => {
+                InclineError::VibrationNotPositive { min_minor }
+            }
+            SpecError::Boundary(b) => InclineError::Boundary(b),
         }
-        BoundaryError::FractionSum { sum } => InclineError::OutOfRange {
-            key: "vibration.statistical.vt2 + vn2 + vtau2",
-            value: sum,
-            range: "{3} (eq. (3.41))",
-        },
-        BoundaryError::NotPositiveSemidefinite { min_minor } => {
-            InclineError::VibrationNotPositive { min_minor }
-        }
-        other => InclineError::Boundary(other),
     }
 }
 

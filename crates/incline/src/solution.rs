@@ -79,7 +79,7 @@ pub struct RootRecord {
     /// How the root was refined.
     pub method: RootMethod,
     /// Relative residual of the global energy balance ([`crate::checks::energy_residual`]);
-    /// every returned solution has |residual| ≤ `solver.energy_tolerance`.
+    /// every returned solution has |residual| ≤ `solver.checks.energy_tolerance`.
     pub energy_residual: f64,
     /// ODE steps of the final integration.
     pub ode_steps: usize,
@@ -233,11 +233,6 @@ impl Solution {
         Ok(p)
     }
 }
-
-/// The scan halves an interval where ln|r| deviates from a power law in w_top by more than
-/// this at one of its ends (`solve::root::ScanConfig::bend`); measured on the Chapter 4
-/// scenes, docs/performance.md.
-pub const SCAN_BEND: f64 = 0.5;
 
 /// Runs `f` on a worker of the rayon pool (on the current thread if it is one already).
 /// Called from outside the pool, every `rayon::join` and parallel iterator of a solve would
@@ -399,7 +394,7 @@ impl Model {
     /// The steady flow with hold-up m_t nearest to a guess of w_top — for sweeps and
     /// continuation, where a neighbouring solution is known: no scan, a bracket search
     /// outward from `w_guess` at scan tolerances (factors q = 1.05, q², q⁴, … on both sides,
-    /// inside `solver.w_top_min..w_top_max`; `solve::shooting::root_near`), then the
+    /// inside `solver.scan.w_top_min..w_top_max`; `solve::shooting::root_near`), then the
     /// refinement and checks of [`Model::solve`] (paired secant rounds from scan to the
     /// preset's tolerances, energy balance). The nearest sign change is taken; other flows
     /// farther away are not looked for (use [`Model::solve`] for all of them).
@@ -430,7 +425,7 @@ impl Model {
             return Err(InclineError::OutOfRange {
                 key: "w_guess",
                 value: w_guess,
-                range: "[solver.w_top_min, solver.w_top_max]",
+                range: "[solver.scan.w_top_min, solver.scan.w_top_max]",
             });
         }
         let problem = HoldupShooting { model: self, m_t };
@@ -546,7 +541,7 @@ impl Model {
         })
     }
 
-    /// A solution that satisfies the global energy balance to `solver.energy_tolerance`
+    /// A solution that satisfies the global energy balance to `solver.checks.energy_tolerance`
     /// ([`crate::checks::energy_residual`], recorded in [`RootRecord::energy_residual`]);
     /// anything else is not a steady flow of the equations but an artefact of the integration
     /// (e.g. a false root of fixed-step RK4 in a stiff cold column).

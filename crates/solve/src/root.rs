@@ -321,6 +321,23 @@ pub struct ScanConfig {
 }
 
 impl ScanConfig {
+    /// The settings of a preset, the same for every preset (the resolution of a scan is a
+    /// property of the residual, not of the accuracy asked for; the Chapter 4 solves were
+    /// measured with them, docs/performance.md): 72 points, stride 8, bend 0.5, uniform
+    /// spacing (a caller whose range spans decades sets `log`).
+    pub fn preset(p: Preset) -> Self {
+        // One value for every preset, spelled out per preset so that a change is deliberate.
+        let (points, stride, bend) = match p {
+            Preset::Fast | Preset::Default | Preset::Accurate => (72, 8, 0.5),
+        };
+        Self {
+            points,
+            stride,
+            log: false,
+            bend,
+        }
+    }
+
     /// `InvalidConfig` naming the first setting out of range.
     pub fn validate(&self) -> Result<(), SolveError<Infallible>> {
         check(self.points >= 2, "points", self.points as f64, ">= 2")?;
@@ -331,6 +348,12 @@ impl ScanConfig {
             self.bend,
             "finite, >= 0",
         )
+    }
+}
+
+impl Default for ScanConfig {
+    fn default() -> Self {
+        Self::preset(Preset::Default)
     }
 }
 

@@ -35,6 +35,7 @@
 
 use std::convert::Infallible;
 
+use crate::Preset;
 use crate::error::{SolveError, check};
 use crate::root::{
     RootConfig, ScanConfig, accept_pairs, find_root, find_root_from, paired_polish, scan_adaptive_batch,
@@ -106,6 +107,53 @@ pub struct Ladder {
     pub scan_rtol: f64,
     /// Relative tolerance of the full fidelity (≥ 0; 0 for a fixed-step method).
     pub rtol: f64,
+}
+
+/// The scan stage of a shooting search: the bracket scan and the relative tolerance its
+/// residuals are computed to (the scan fidelity of [`Ladder::scan_rtol`]; an application
+/// never scans tighter than its full tolerance).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ScanStage {
+    /// The bracket scan ([`ScanConfig::preset`]).
+    pub scan: ScanConfig,
+    /// Relative (and absolute) tolerance of a scan-fidelity residual, in (0, 1].
+    pub rtol: f64,
+}
+
+impl ScanStage {
+    /// The settings of a preset, the same for every preset: the sign of a residual needs few
+    /// digits, and brackets are refined at the preset's own tolerances (docs/performance.md:
+    /// a scan shot at 1e-4 costs a fraction of one at 1e-9). [`ScanConfig::preset`] and
+    /// `rtol` = 1e-4.
+    pub fn preset(p: Preset) -> Self {
+        let rtol = match p {
+            Preset::Fast | Preset::Default | Preset::Accurate => 1e-4,
+        };
+        Self {
+            scan: ScanConfig::preset(p),
+            rtol,
+        }
+    }
+
+    /// `InvalidConfig` naming the first setting out of range.
+    ///
+    /// # Errors
+    /// [`SolveError::InvalidConfig`].
+    pub fn validate(&self) -> Result<(), SolveError<Infallible>> {
+        self.scan.validate()?;
+        check(
+            self.rtol.is_finite() && self.rtol > 0.0 && self.rtol <= 1.0,
+            "scan rtol",
+            self.rtol,
+            "(0, 1]",
+        )
+    }
+}
+
+impl Default for ScanStage {
+    fn default() -> Self {
+        Self::preset(Preset::Default)
+    }
 }
 
 /// How a bracket is widened for the Brent fall-back: by `k` steps on each side, inside [a, b].

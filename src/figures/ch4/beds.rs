@@ -37,9 +37,9 @@ fn solve_unique(
     let (model, sols) = match guess {
         Some(w) => {
             let mut narrow = scene.clone();
-            narrow.solver.w_top_min = 0.5 * w;
-            narrow.solver.w_top_max = 2.0 * w;
-            narrow.solver.scan_points = 5;
+            narrow.solver.scan.w_top_min = 0.5 * w;
+            narrow.solver.scan.w_top_max = 2.0 * w;
+            narrow.solver.scan.points = Some(5);
             match full(&narrow) {
                 Ok(r) if r.1.len() == 1 => r,
                 _ => full(scene)?,

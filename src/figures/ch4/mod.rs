@@ -327,9 +327,9 @@ fn line_plot(ys: &[(usize, &str)], x_label: &str, y_label: &str) -> Option<PlotS
 
 /// `scene` with the vibrating-incline scan ([`W_TOP_RANGE`], [`SCAN_POINTS`]).
 fn narrowed(mut scene: Scene) -> Scene {
-    scene.solver.w_top_min = W_TOP_RANGE.0;
-    scene.solver.w_top_max = W_TOP_RANGE.1;
-    scene.solver.scan_points = SCAN_POINTS;
+    scene.solver.scan.w_top_min = W_TOP_RANGE.0;
+    scene.solver.scan.w_top_max = W_TOP_RANGE.1;
+    scene.solver.scan.points = Some(SCAN_POINTS);
     scene
 }
 

@@ -152,3 +152,53 @@ fn bad_sweeps_are_refused() {
     let e = run_sweep(&doc, &spec("flow.w_top", 2), false).unwrap_err();
     assert!(matches!(e, CliError::KeyChoice { .. }), "{e}");
 }
+
+/// The flat solver keys of the old layout (docs/parts/cli.md maps them to the groups) are
+/// unknown keys, named with their full path; the grouped keys are read, and their range
+/// errors name the grouped key.
+#[test]
+fn old_flat_solver_keys_are_refused_by_name() {
+    for (old, new) in [
+        ("scan_points = 20", "[solver.scan]\npoints = 20"),
+        ("scan_stride = 4", "[solver.scan]\nstride = 4"),
+        ("scan_log = false", "[solver.scan]\nlog = false"),
+        ("scan_rtol = 1e-5", "[solver.scan]\nrtol = 1e-5"),
+        ("w_top_min = 0.01", "[solver.scan]\nw_top_min = 0.01"),
+        ("w_top_max = 10.0", "[solver.scan]\nw_top_max = 10.0"),
+        ("root_x_tol = 1e-10", "[solver.root]\nx_tol = 1e-10"),
+        ("rtol = 1e-8", "[solver.ode]\nrtol = 1e-8"),
+        ("method = \"rk4\"", "[solver.ode]\nmethod = \"rk4\""),
+        ("max_depth = 100.0", "[solver.ode]\nmax_depth = 100.0"),
+        (
+            "energy_tolerance = 1e-2",
+            "[solver.checks]\nenergy_tolerance = 1e-2",
+        ),
+    ] {
+        let text = format!("{}\n[solver]\n{old}\n", fig09());
+        let e = parse_scene::<Incline>(&text).unwrap_err();
+        let name = old.split(' ').next().unwrap();
+        let key = format!("solver.{name}");
+        assert!(
+            matches!(e, CliError::UnknownKey { key: ref k, .. } if *k == key),
+            "{old}: {e}"
+        );
+        assert!(e.to_string().contains(&key), "{e}");
+        assert!(
+            e.to_string().contains("`scan`"),
+            "the allowed keys are listed: {e}"
+        );
+        assert_eq!(e.exit_code(), 2);
+        let doc =
+            parse_scene::<Incline>(&format!("{}\n{new}\n", fig09())).unwrap_or_else(|e| panic!("{new}: {e}"));
+        assert_ne!(
+            doc.scene.solver,
+            incline::scene::SolverSettings::default(),
+            "{new}"
+        );
+    }
+    let e = parse_scene::<Incline>(&format!("{}\n[solver.scan]\npoints = 1\n", fig09())).unwrap_err();
+    assert_eq!(e.key(), Some("solver.scan.points"), "{e}");
+    assert!(e.to_string().contains("[2, 10000]"), "{e}");
+    let e = parse_scene::<Incline>(&format!("{}\n[solver.ode]\nscan_rtol = 1e-4\n", fig09())).unwrap_err();
+    assert_eq!(e.key(), Some("solver.ode.scan_rtol"), "{e}");
+}

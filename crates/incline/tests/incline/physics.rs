@@ -308,11 +308,11 @@ fn extremes_converge_or_fail_typed() {
 fn rk4_override_agrees() {
     let mut scene = catalogue::fig4_2_bed(5.0);
     // The root lies near w_top = 0.24; a narrow scan keeps the fixed-step runs short.
-    scene.solver.w_top_min = 0.1;
-    scene.solver.w_top_max = 1.0;
-    scene.solver.scan_points = 6;
+    scene.solver.scan.w_top_min = 0.1;
+    scene.solver.scan.w_top_max = 1.0;
+    scene.solver.scan.points = Some(6);
     let (_, a) = solve(&scene);
-    scene.solver.method = Some(MethodName::Rk4);
+    scene.solver.ode.method = Some(MethodName::Rk4);
     scene.solver.preset = PresetName::Default;
     let (_, b) = solve(&scene);
     let (a, b) = (a.unwrap().solutions[0].scalars, b.unwrap().solutions[0].scalars);
@@ -327,21 +327,21 @@ fn rk4_override_agrees() {
 #[test]
 fn rk4_false_root_is_rejected_by_the_energy_balance() {
     let mut scene = catalogue::fig4_9_three_flows();
-    scene.solver.w_top_min = 0.012;
-    scene.solver.w_top_max = 0.03;
-    scene.solver.scan_points = 8;
-    scene.solver.scan_stride = 1;
+    scene.solver.scan.w_top_min = 0.012;
+    scene.solver.scan.w_top_max = 0.03;
+    scene.solver.scan.points = Some(8);
+    scene.solver.scan.stride = Some(1);
     let (_, dp) = solve(&scene);
     assert!(matches!(dp, Err(InclineError::NoSteadyState { .. })), "{dp:?}");
-    scene.solver.method = Some(MethodName::Rk4);
-    scene.solver.step = Some(0.01);
+    scene.solver.ode.method = Some(MethodName::Rk4);
+    scene.solver.ode.step = Some(0.01);
     let (_, rk) = solve(&scene);
     match rk {
         Err(InclineError::NoSteadyState { .. }) => {}
         other => panic!("{other:?}"),
     }
     // With the check relaxed the artefact comes back, with its residual on record.
-    scene.solver.energy_tolerance = 1.0;
+    scene.solver.checks.energy_tolerance = 1.0;
     let (_, rk) = solve(&scene);
     let flows = rk.unwrap();
     assert_eq!(flows.solutions.len(), 1);
@@ -392,8 +392,8 @@ fn adaptive_scan_finds_the_fine_scans_flows() {
     ];
     for s in &scenes {
         let mut fine = s.clone();
-        fine.solver.scan_stride = 1;
-        fine.solver.scan_rtol = 1e-9;
+        fine.solver.scan.stride = Some(1);
+        fine.solver.scan.rtol = Some(1e-9);
         let w = |sc: &Scene| -> Vec<f64> {
             Model::new(sc)
                 .unwrap()
@@ -444,8 +444,8 @@ fn random_scenes_find_the_fine_scans_flows() {
         let e = 0.8 + 0.15 * rnd();
         let scene = Scene::simple(e, e, theta, vib, phi, m_t);
         let mut fine = scene.clone();
-        fine.solver.scan_stride = 1;
-        fine.solver.scan_rtol = 1e-9;
+        fine.solver.scan.stride = Some(1);
+        fine.solver.scan.rtol = Some(1e-9);
         let flows = |sc: &Scene| -> Vec<f64> {
             Model::new(sc)
                 .unwrap()

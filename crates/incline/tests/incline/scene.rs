@@ -31,15 +31,21 @@ fn out_of_range_values_name_their_key() {
         ("flow.m_t", Box::new(|s| s.flow.m_t = Some(0.0))),
         ("flow.nu_top", Box::new(|s| s.flow.nu_top = 0.5)),
         ("flow.mass_fraction", Box::new(|s| s.flow.mass_fraction = 1.0)),
-        ("solver.rtol", Box::new(|s| s.solver.rtol = Some(0.0))),
-        ("solver.w_top_max", Box::new(|s| s.solver.w_top_max = 1e-7)),
-        ("solver.scan_points", Box::new(|s| s.solver.scan_points = 1)),
-        ("solver.scan_stride", Box::new(|s| s.solver.scan_stride = 0)),
-        ("solver.scan_rtol", Box::new(|s| s.solver.scan_rtol = 0.1)),
-        ("solver.scan_rtol", Box::new(|s| s.solver.scan_rtol = f64::NAN)),
+        ("solver.ode.rtol", Box::new(|s| s.solver.ode.rtol = Some(0.0))),
         (
-            "solver.energy_tolerance",
-            Box::new(|s| s.solver.energy_tolerance = 0.0),
+            "solver.scan.w_top_max",
+            Box::new(|s| s.solver.scan.w_top_max = 1e-7),
+        ),
+        ("solver.scan.points", Box::new(|s| s.solver.scan.points = Some(1))),
+        ("solver.scan.stride", Box::new(|s| s.solver.scan.stride = Some(0))),
+        ("solver.scan.rtol", Box::new(|s| s.solver.scan.rtol = Some(0.1))),
+        (
+            "solver.scan.rtol",
+            Box::new(|s| s.solver.scan.rtol = Some(f64::NAN)),
+        ),
+        (
+            "solver.checks.energy_tolerance",
+            Box::new(|s| s.solver.checks.energy_tolerance = 0.0),
         ),
         ("profile.points", Box::new(|s| s.profile.points = 0)),
         ("flow.m_t, flow.w_top", Box::new(|s| s.flow.w_top = Some(1.0))),
@@ -57,6 +63,183 @@ fn out_of_range_values_name_their_key() {
         assert_eq!(key_of(e), key, "{msg}");
         assert!(msg.contains(key), "{msg}");
     }
+}
+
+/// Every key of the solver groups, just outside its range on either side (and at NaN where
+/// the key is a float): the error is `OutOfRange` naming the full dotted key, and the message
+/// carries the allowed range.
+#[test]
+fn solver_groups_name_their_keys_and_ranges() {
+    let cases: Vec<(&str, &str, Edit)> = vec![
+        (
+            "solver.ode.rtol",
+            "(0, 1)",
+            Box::new(|s| s.solver.ode.rtol = Some(1.0)),
+        ),
+        (
+            "solver.ode.rtol",
+            "(0, 1)",
+            Box::new(|s| s.solver.ode.rtol = Some(f64::NAN)),
+        ),
+        (
+            "solver.ode.atol",
+            "(0, 1)",
+            Box::new(|s| s.solver.ode.atol = Some(0.0)),
+        ),
+        (
+            "solver.ode.atol",
+            "(0, 1)",
+            Box::new(|s| s.solver.ode.atol = Some(1.0)),
+        ),
+        (
+            "solver.ode.step",
+            "(0, 10]",
+            Box::new(|s| s.solver.ode.step = Some(0.0)),
+        ),
+        (
+            "solver.ode.step",
+            "(0, 10]",
+            Box::new(|s| s.solver.ode.step = Some(10.5)),
+        ),
+        (
+            "solver.ode.max_steps",
+            "[10, 1e8]",
+            Box::new(|s| s.solver.ode.max_steps = Some(9)),
+        ),
+        (
+            "solver.ode.max_steps",
+            "[10, 1e8]",
+            Box::new(|s| s.solver.ode.max_steps = Some(100_000_001)),
+        ),
+        (
+            "solver.ode.max_depth",
+            "(0, 1e12]",
+            Box::new(|s| s.solver.ode.max_depth = Some(0.0)),
+        ),
+        (
+            "solver.ode.max_depth",
+            "(0, 1e12]",
+            Box::new(|s| s.solver.ode.max_depth = Some(f64::INFINITY)),
+        ),
+        (
+            "solver.root.x_tol",
+            "(0, 1)",
+            Box::new(|s| s.solver.root.x_tol = Some(0.0)),
+        ),
+        (
+            "solver.root.x_tol",
+            "(0, 1)",
+            Box::new(|s| s.solver.root.x_tol = Some(1.0)),
+        ),
+        (
+            "solver.scan.w_top_min",
+            "(0, 1000]",
+            Box::new(|s| s.solver.scan.w_top_min = 0.0),
+        ),
+        (
+            "solver.scan.w_top_min",
+            "(0, 1000]",
+            Box::new(|s| s.solver.scan.w_top_min = 1e4),
+        ),
+        (
+            "solver.scan.w_top_max",
+            "(solver.scan.w_top_min, 1000]",
+            Box::new(|s| s.solver.scan.w_top_max = 1e4),
+        ),
+        (
+            "solver.scan.w_top_max",
+            "(solver.scan.w_top_min, 1000]",
+            Box::new(|s| s.solver.scan.w_top_max = s.solver.scan.w_top_min),
+        ),
+        (
+            "solver.scan.points",
+            "[2, 10000]",
+            Box::new(|s| s.solver.scan.points = Some(10_001)),
+        ),
+        (
+            "solver.scan.stride",
+            "[1, 10000]",
+            Box::new(|s| s.solver.scan.stride = Some(10_001)),
+        ),
+        (
+            "solver.scan.rtol",
+            "(0, 1e-3]",
+            Box::new(|s| s.solver.scan.rtol = Some(0.0)),
+        ),
+        (
+            "solver.checks.energy_tolerance",
+            "(0, 1]",
+            Box::new(|s| s.solver.checks.energy_tolerance = 1.5),
+        ),
+        (
+            "solver.checks.energy_tolerance",
+            "(0, 1]",
+            Box::new(|s| s.solver.checks.energy_tolerance = f64::NAN),
+        ),
+    ];
+    for (key, range, f) in cases {
+        let mut s = base_scene();
+        f(&mut s);
+        // The group's own check and the scene's give the same error.
+        let group = s.solver.validate().expect_err(key);
+        let e = s.validate().expect_err(key);
+        assert_eq!(e.to_string(), group.to_string());
+        let msg = e.to_string();
+        match e {
+            InclineError::OutOfRange { key: k, range: r, .. } => {
+                assert_eq!((k, r), (key, range), "{msg}");
+            }
+            other => panic!("{key}: unexpected {other}"),
+        }
+        assert!(msg.contains(key) && msg.contains(range), "{msg}");
+    }
+    // The edges of each range are accepted.
+    let mut s = base_scene();
+    s.solver.ode.step = Some(10.0);
+    s.solver.ode.max_steps = Some(10);
+    s.solver.ode.max_depth = Some(1e12);
+    s.solver.scan.points = Some(2);
+    s.solver.scan.stride = Some(10_000);
+    s.solver.scan.rtol = Some(1e-3);
+    s.solver.checks.energy_tolerance = 1.0;
+    s.validate().unwrap();
+}
+
+/// The solver's numerical settings left out take `solve`'s presets: today's values (72 scan
+/// points, stride 8, bend 0.5, scan shots at rtol = atol = 1e-4) for every preset.
+#[test]
+fn scan_settings_come_from_the_solve_presets() {
+    use incline::scene::PresetName;
+    for preset in [PresetName::Fast, PresetName::Default, PresetName::Accurate] {
+        let mut s = base_scene();
+        s.solver.preset = preset;
+        let m = Model::new(&s).unwrap();
+        let r = m.solver_record();
+        assert_eq!(
+            (r.scan.points, r.scan.stride, r.scan.log, r.scan.bend),
+            (72, 8, true, 0.5)
+        );
+        let stage = solve::shooting::ScanStage::preset(preset.solve());
+        assert_eq!(stage.scan.points, r.scan.points);
+        assert_eq!(stage.rtol, 1e-4);
+        match (r.scan_ode.method, r.ode.method) {
+            (
+                solve::ode::Method::DormandPrince { rtol: scan, atol, .. },
+                solve::ode::Method::DormandPrince { rtol, .. },
+            ) => {
+                assert_eq!((scan, atol), (rtol.max(1e-4), rtol.max(1e-4)), "{preset:?}");
+            }
+            other => panic!("{other:?}"),
+        }
+        assert_eq!(preset.as_str(), ["fast", "default", "accurate"][preset as usize]);
+    }
+    // An override wins.
+    let mut s = base_scene();
+    s.solver.scan.points = Some(20);
+    s.solver.scan.stride = Some(1);
+    s.solver.scan.log = false;
+    let r = *Model::new(&s).unwrap().solver_record();
+    assert_eq!((r.scan.points, r.scan.stride, r.scan.log), (20, 1, false));
 }
 
 #[test]
@@ -140,6 +323,51 @@ preset = "fast"
     assert_eq!(back, scene);
     let bad = text.replace("m_t = 6.77", "m_t = 6.77\nmt = 3");
     assert!(toml::from_str::<Scene>(&bad).is_err());
+    // The grouped solver tables, and the same scene back.
+    let grouped = text.replace(
+        "preset = \"fast\"",
+        "preset = \"fast\"\n[solver.ode]\nmethod = \"rk4\"\nstep = 0.02\nmax_depth = 50.0\n[solver.root]\nx_tol = 1e-9\n[solver.scan]\nw_top_min = 0.01\npoints = 20\nlog = false\n[solver.checks]\nenergy_tolerance = 0.01",
+    );
+    let scene: Scene = toml::from_str(&grouped).unwrap();
+    let s = &scene.solver;
+    assert_eq!(s.ode.method, Some(incline::scene::MethodName::Rk4));
+    assert_eq!(
+        (s.ode.step, s.ode.max_depth, s.root.x_tol),
+        (Some(0.02), Some(50.0), Some(1e-9))
+    );
+    assert_eq!(
+        (s.scan.w_top_min, s.scan.w_top_max, s.scan.points),
+        (0.01, 20.0, Some(20))
+    );
+    assert_eq!(
+        (s.scan.log, s.scan.stride, s.checks.energy_tolerance),
+        (false, None, 0.01)
+    );
+    let back: Scene = toml::from_str(&toml::to_string(&scene).unwrap()).unwrap();
+    assert_eq!(back, scene);
+    // The flat keys of the old layout are unknown keys now, each named.
+    for (old, table) in [
+        ("scan_points = 20", "solver"),
+        ("root_x_tol = 1e-9", "solver"),
+        ("energy_tolerance = 0.01", "solver"),
+        ("rtol = 1e-6", "solver"),
+        ("scan_rtol = 1e-4", "solver.scan"),
+    ] {
+        let doc = if table == "solver" {
+            text.replace("preset = \"fast\"", &format!("preset = \"fast\"\n{old}"))
+        } else {
+            text.replace(
+                "preset = \"fast\"",
+                &format!("preset = \"fast\"\n[{table}]\n{old}"),
+            )
+        };
+        let e = toml::from_str::<Scene>(&doc).unwrap_err().to_string();
+        let name = old.split(' ').next().unwrap();
+        assert!(
+            e.contains("unknown field") && e.contains(&format!("`{name}`")),
+            "{e}"
+        );
+    }
 }
 
 #[test]
