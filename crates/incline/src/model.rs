@@ -463,6 +463,20 @@ impl Model {
         let full = self.top_state(w_top);
         let y0 = [full[0], full[1], full[2], full[3]];
         let (traj, stop) = self.shoot_system(&core, y0, w_top, m_t, ode, false)?;
+        let (_, y) = self.target_end(&traj, stop, m_t)?;
+        let (nu, _) = self.nu_of(y[0]);
+        Ok(self.base_conditions_on(boundary, nu, y[1].exp(), y[2])?.2)
+    }
+
+    /// The last point (depth, state) of a shot (the full column or its core: components 0 and
+    /// 3 are the logit of ν and the hold-up) that stopped at the hold-up target m_t, else the
+    /// error of how it stopped.
+    fn target_end<const K: usize>(
+        &self,
+        traj: &Trajectory<K>,
+        stop: StopReason,
+        m_t: f64,
+    ) -> Result<(f64, [f64; K]), InclineError> {
         let (z, y) = match (traj.xs.last(), traj.ys.last()) {
             (Some(z), Some(y)) => (*z, *y),
             _ => {
@@ -474,8 +488,7 @@ impl Model {
             }
         };
         self.check_stop(stop, z, y[0], y[3], m_t)?;
-        let (nu, _) = self.nu_of(y[0]);
-        Ok(self.base_conditions_on(boundary, nu, y[1].exp(), y[2])?.2)
+        Ok((z, y))
     }
 
     /// The error of a shot that did not stop at the hold-up target.
@@ -545,18 +558,7 @@ impl Model {
     /// integration, closure and boundary errors.
     pub fn residual_for_holdup(&self, w_top: f64, m_t: f64) -> Result<(Shot, BaseState), InclineError> {
         let shot = self.shoot_to_mass(w_top, m_t)?;
-        let traj = &shot.trajectory;
-        let (z, y) = match (traj.xs.last(), traj.ys.last()) {
-            (Some(z), Some(y)) => (*z, *y),
-            _ => {
-                return Err(InclineError::HoldupNotReached {
-                    depth: 0.0,
-                    mass: 0.0,
-                    target: m_t,
-                });
-            }
-        };
-        self.check_stop(shot.stop, z, y[0], y[3], m_t)?;
+        let (z, y) = self.target_end(&shot.trajectory, shot.stop, m_t)?;
         let base = self.base_state(z, &y)?;
         Ok((shot, base))
     }

@@ -321,9 +321,8 @@ fn check_scalar_trend(
     labels: &[&str],
     deeper_faster: bool,
 ) -> Result<(), FigureError> {
-    for (k, w) in sc.windows(2).enumerate() {
-        let (a, b) = (&w[0], &w[1]);
-        let bad = if deeper_faster && (b.beta <= a.beta || b.u_mean <= a.u_mean) {
+    check_windows(id, sc, labels, |a, b| {
+        if deeper_faster && (b.beta <= a.beta || b.u_mean <= a.u_mean) {
             Some(format!(
                 "deeper and faster (beta {} -> {}, u_bar {} -> {})",
                 a.beta, b.beta, a.u_mean, b.u_mean
@@ -335,15 +334,8 @@ fn check_scalar_trend(
             ))
         } else {
             None
-        };
-        if let Some(what) = bad {
-            return Err(FigureError::Check {
-                figure: id,
-                reason: format!("from {} to {}: not {what}", labels[k], labels[k + 1]),
-            });
         }
-    }
-    Ok(())
+    })
 }
 
 /// The text's "deeper, faster, more thermalized and more dilute" along the curves of a profile
@@ -355,20 +347,31 @@ fn check_profile_trend(
     labels: &[&str],
     deeper: bool,
 ) -> Result<(), FigureError> {
-    for (k, w) in stats.windows(2).enumerate() {
-        let (a, b) = (&w[0], &w[1]);
-        let bad = if deeper && b.half_height <= a.half_height {
-            Some("deeper (half-mass height)")
+    check_windows(id, stats, labels, |a, b| {
+        if deeper && b.half_height <= a.half_height {
+            Some("deeper (half-mass height)".to_string())
         } else if b.u_base <= a.u_base || b.u_top <= a.u_top {
-            Some("faster (u at the base and at the top of the grid)")
+            Some("faster (u at the base and at the top of the grid)".to_string())
         } else if b.w_base <= a.w_base {
-            Some("more thermalized (w at the base)")
+            Some("more thermalized (w at the base)".to_string())
         } else if b.nu_base >= a.nu_base {
-            Some("more dilute (nu at the base)")
+            Some("more dilute (nu at the base)".to_string())
         } else {
             None
-        };
-        if let Some(what) = bad {
+        }
+    })
+}
+
+/// The first pair of neighbouring curves (k, k + 1) for which `bad` names a trend that does not
+/// hold, as the figure's check failure; Ok when every pair follows the trend.
+fn check_windows<T>(
+    id: &'static str,
+    items: &[T],
+    labels: &[&str],
+    bad: impl Fn(&T, &T) -> Option<String>,
+) -> Result<(), FigureError> {
+    for (k, w) in items.windows(2).enumerate() {
+        if let Some(what) = bad(&w[0], &w[1]) {
             return Err(FigureError::Check {
                 figure: id,
                 reason: format!("from {} to {}: not {what}", labels[k], labels[k + 1]),
