@@ -24,16 +24,6 @@ fn check_cos_phi(cos_phi: f64) -> Result<f64, KineticError> {
     check_closed("cos_phi", cos_phi, 0.0, 1.0, "[0, 1]")
 }
 
-/// The checked (w, H, cos φ) of a point of the column, in the order the errors name them:
-/// `w` > 0, `H` finite, `cos_phi` ∈ [0, 1].
-#[inline]
-fn check_column_point(w: f64, big_h: f64, cos_phi: f64) -> Result<(f64, f64, f64), KineticError> {
-    let w = check_positive("w", w, "(0, inf), finite")?;
-    let hh = check_finite("H", big_h)?;
-    let c = check_cos_phi(cos_phi)?;
-    Ok((w, hh, c))
-}
-
 /// The unchecked formulas, shared by the checked relations below and by
 /// [`Coefficients::column_slopes`] (inputs validated by the caller).
 impl Coefficients {
@@ -180,7 +170,12 @@ impl Coefficients {
     /// # Errors
     /// [`KineticError::OutOfRange`] (`w`, `H`, `cos_phi`); [`KineticError::Overflow`] (`dnu_dy`).
     pub fn dnu_dy(&self, w: f64, big_h: f64, cos_phi: f64) -> Result<f64, KineticError> {
-        let (w, hh, c) = check_column_point(w, big_h, cos_phi)?;
+        // The (w, H, cos φ) checks are spelled out in each relation: one shared helper made
+        // the shooting's core right-hand side (which calls `core_slopes`) 0.8 % dearer per
+        // Chapter 4 solve (callgrind; the optimizer no longer folded the checks).
+        let w = check_positive("w", w, "(0, inf), finite")?;
+        let hh = check_finite("H", big_h)?;
+        let c = check_cos_phi(cos_phi)?;
         finite("dnu_dy", self.dnu_kernel(w, hh, c))
     }
 
@@ -214,7 +209,9 @@ impl Coefficients {
         e: Restitution,
         stress_ratio: f64,
     ) -> Result<f64, KineticError> {
-        let (w, hh, c) = check_column_point(w, big_h, cos_phi)?;
+        let w = check_positive("w", w, "(0, inf), finite")?;
+        let hh = check_finite("H", big_h)?;
+        let c = check_cos_phi(cos_phi)?;
         let chi2 = self.chi_squared(e, stress_ratio)?;
         finite("dH_dy", self.dh_kernel(w, hh, c, chi2))
     }
@@ -284,7 +281,9 @@ impl Coefficients {
         e: Restitution,
         stress_ratio: f64,
     ) -> Result<CoreSlopes, KineticError> {
-        let (w, hh, c) = check_column_point(w, big_h, cos_phi)?;
+        let w = check_positive("w", w, "(0, inf), finite")?;
+        let hh = check_finite("H", big_h)?;
+        let c = check_cos_phi(cos_phi)?;
         let r = check_finite("stress_ratio", stress_ratio)?;
         let dnu_dy = self.dnu_kernel(w, hh, c);
         let chi2 = self.chi2_kernel(e, r);

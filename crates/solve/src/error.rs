@@ -95,17 +95,15 @@ pub enum SolveError<E> {
     /// before meeting its tolerance.
     #[error(
         "Newton not converged after {iterations} iterations ({evaluations} residual evaluations) \
-         at x = {x:?}; residual {residual:?}"
+         at x = {:?}; residual {:?}", .at.x, .at.residual
     )]
     NewtonNotConverged {
         /// Iterations done.
         iterations: usize,
         /// Residual evaluations done.
         evaluations: usize,
-        /// The last accepted iterate.
-        x: Vec<f64>,
-        /// The residual vector F(x) there.
-        residual: Vec<f64>,
+        /// The last accepted iterate and the residual vector F(x) there.
+        at: Box<NewtonPoint>,
     },
     /// The Jacobian at `x` is singular or too ill-conditioned for a Newton step: its
     /// reciprocal 1-norm condition number (of the scaled Jacobian) is `rcond`, below the
@@ -113,7 +111,7 @@ pub enum SolveError<E> {
     #[error("singular Jacobian at x = {x:?}: reciprocal condition number {rcond:e} (minimum {min_rcond:e})")]
     SingularJacobian {
         /// Where the Jacobian was formed.
-        x: Vec<f64>,
+        x: Box<[f64]>,
         /// Its reciprocal condition number.
         rcond: f64,
         /// The threshold it fell below.
@@ -122,28 +120,46 @@ pub enum SolveError<E> {
     /// The backtracking line search found no step along the Newton direction from `x` with
     /// sufficient decrease of ½‖F‖² (Armijo) within its halvings, even with a fresh Jacobian.
     #[error(
-        "line search failed at x = {x:?} (iteration {iterations}): no sufficient decrease down \
-         to step fraction {step:e}; residual {residual:?}"
+        "line search failed at x = {:?} (iteration {iterations}): no sufficient decrease down \
+         to step fraction {step:e}; residual {:?}", .at.x, .at.residual
     )]
     LineSearchFailed {
         /// Iterations done before this one.
         iterations: usize,
-        /// The iterate the search started from.
-        x: Vec<f64>,
-        /// The residual vector F(x) there.
-        residual: Vec<f64>,
+        /// The iterate the search started from and the residual vector F(x) there.
+        at: Box<NewtonPoint>,
         /// The last (smallest) step fraction tried.
         step: f64,
     },
     /// A residual vector with a NaN or infinite component, where no backtracking can
     /// avoid it (at the start, in a finite-difference Jacobian, or in an undamped step).
-    #[error("non-finite residual {residual:?} at x = {x:?}")]
+    #[error("non-finite residual {:?} at x = {:?}", .at.residual, .at.x)]
     NonFiniteResidual {
-        /// Where it was evaluated.
-        x: Vec<f64>,
-        /// The residual vector.
-        residual: Vec<f64>,
+        /// Where it was evaluated and the residual vector.
+        at: Box<NewtonPoint>,
     },
+}
+
+/// A point of a Newton iteration and its residual vector, carried by the Newton failures
+/// (boxed, so that vector-carrying variants do not enlarge every `SolveError`: the ODE and
+/// root-finding results on the shooting's hot path move `SolveError`s by value).
+#[derive(Debug, Clone, PartialEq)]
+pub struct NewtonPoint {
+    /// The point x.
+    pub x: Vec<f64>,
+    /// F(x).
+    pub residual: Vec<f64>,
+}
+
+impl NewtonPoint {
+    /// The boxed point (x, F(x)).
+    #[must_use]
+    pub fn boxed(x: &[f64], residual: &[f64]) -> Box<Self> {
+        Box::new(NewtonPoint {
+            x: x.to_vec(),
+            residual: residual.to_vec(),
+        })
+    }
 }
 
 impl SolveError<Infallible> {
@@ -168,29 +184,19 @@ impl SolveError<Infallible> {
             SolveError::NewtonNotConverged {
                 iterations,
                 evaluations,
-                x,
-                residual,
+                at,
             } => SolveError::NewtonNotConverged {
                 iterations,
                 evaluations,
-                x,
-                residual,
+                at,
             },
             SolveError::SingularJacobian { x, rcond, min_rcond } => {
                 SolveError::SingularJacobian { x, rcond, min_rcond }
             }
-            SolveError::LineSearchFailed {
-                iterations,
-                x,
-                residual,
-                step,
-            } => SolveError::LineSearchFailed {
-                iterations,
-                x,
-                residual,
-                step,
-            },
-            SolveError::NonFiniteResidual { x, residual } => SolveError::NonFiniteResidual { x, residual },
+            SolveError::LineSearchFailed { iterations, at, step } => {
+                SolveError::LineSearchFailed { iterations, at, step }
+            }
+            SolveError::NonFiniteResidual { at } => SolveError::NonFiniteResidual { at },
         }
     }
 }

@@ -67,7 +67,7 @@ pub mod ode;
 pub mod root;
 pub mod shooting;
 
-pub use error::SolveError;
+pub use error::{NewtonPoint, SolveError};
 
 /// Accuracy preset shared by every settings struct of this crate.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]

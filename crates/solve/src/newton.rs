@@ -39,7 +39,7 @@
 //! ```
 
 use crate::Preset;
-use crate::error::{SolveError, check};
+use crate::error::{NewtonPoint, SolveError, check};
 use nalgebra::{SMatrix, SVector};
 use std::convert::Infallible;
 
@@ -387,8 +387,7 @@ where
         SolveError::NewtonNotConverged {
             iterations: self.iterations,
             evaluations: self.evaluations,
-            x: x.to_vec(),
-            residual: f.to_vec(),
+            at: NewtonPoint::boxed(x, f),
         }
     }
 
@@ -469,8 +468,7 @@ where
             Ok(f)
         } else {
             Err(SolveError::NonFiniteResidual {
-                x: x.to_vec(),
-                residual: f.to_vec(),
+                at: NewtonPoint::boxed(x, &f),
             })
         }
     }
@@ -485,7 +483,7 @@ where
     ) -> Result<[f64; N], SolveError<S::Error>> {
         let cfg = self.cfg;
         let singular = |rcond: f64| SolveError::SingularJacobian {
-            x: x.to_vec(),
+            x: x.as_slice().into(),
             rcond,
             min_rcond: cfg.min_rcond,
         };
@@ -546,8 +544,7 @@ where
         let mut f = self.eval(&x0, &x0, &[f64::NAN; N])?;
         if !all_finite(&f) {
             return Err(SolveError::NonFiniteResidual {
-                x: x.to_vec(),
-                residual: f.to_vec(),
+                at: NewtonPoint::boxed(&x, &f),
             });
         }
         let done = |run: &Self, x, f, step, jacobian| Solution {
@@ -595,8 +592,7 @@ where
                 if !cfg.damped || small {
                     if !finite {
                         return Err(SolveError::NonFiniteResidual {
-                            x: xt.to_vec(),
-                            residual: ft.to_vec(),
+                            at: NewtonPoint::boxed(&xt, &ft),
                         });
                     }
                     accepted = Some((xt, ft));
@@ -615,8 +611,7 @@ where
                 }
                 return Err(SolveError::LineSearchFailed {
                     iterations: self.iterations,
-                    x: x.to_vec(),
-                    residual: f.to_vec(),
+                    at: NewtonPoint::boxed(&x, &f),
                     step: lambda * 2.0,
                 });
             };

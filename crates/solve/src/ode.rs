@@ -271,6 +271,7 @@ pub(crate) const FAC_MAX: f64 = 5.0;
 /// The step-size factor after a step with scaled error `err` (≥ 0, finite):
 /// `SAFETY·err^exponent` clamped to [`FAC_MIN`, `fac_max`], `fac_max` for a zero error
 /// \[1, §II.4\]. `exponent` is −1/(q + 1) for an embedded estimate of order q.
+#[inline(always)]
 pub(crate) fn step_factor(err: f64, exponent: f64, fac_max: f64) -> f64 {
     if err == 0.0 {
         fac_max
@@ -290,18 +291,20 @@ fn weights<const N: usize, S: OdeSystem<N>>(system: &S) -> ([f64; N], f64) {
     }
 }
 
+#[inline(always)]
 fn finite<const N: usize>(y: &[f64; N]) -> bool {
     y.iter().all(|v| v.is_finite())
 }
 
-/// h·Σ c_m k_m, summed in the order of the terms (fixed-size loops the compiler unrolls and
-/// vectorizes).
+/// h·Σ c_m k_m, summed in the order of the terms (fixed-size index loops the compiler unrolls
+/// and vectorizes; with zip iterators here the optimizer left `Zip::next` as calls in `run`,
+/// +1.5 % instructions per Chapter 4 solve, callgrind).
 #[inline(always)]
 fn combine<const N: usize, const M: usize>(h: f64, c: [f64; M], k: [&[f64; N]; M]) -> [f64; N] {
     let mut acc = [0.0; N];
-    for (cm, km) in c.iter().zip(k) {
-        for (a, kj) in acc.iter_mut().zip(km) {
-            *a += cm * kj;
+    for m in 0..M {
+        for j in 0..N {
+            acc[j] += c[m] * k[m][j];
         }
     }
     for a in &mut acc {
@@ -314,14 +317,14 @@ fn combine<const N: usize, const M: usize>(h: f64, c: [f64; M], k: [&[f64; N]; M
 #[inline(always)]
 fn axpy<const N: usize, const M: usize>(y: &[f64; N], h: f64, c: [f64; M], k: [&[f64; N]; M]) -> [f64; N] {
     let mut acc = [0.0; N];
-    for (cm, km) in c.iter().zip(k) {
-        for (a, kj) in acc.iter_mut().zip(km) {
-            *a += cm * kj;
+    for m in 0..M {
+        for j in 0..N {
+            acc[j] += c[m] * k[m][j];
         }
     }
     let mut out = *y;
-    for (o, a) in out.iter_mut().zip(acc) {
-        *o += h * a;
+    for j in 0..N {
+        out[j] += h * acc[j];
     }
     out
 }
@@ -419,6 +422,7 @@ pub(crate) const EVENT_TOL: RootConfig = RootConfig {
 
 impl<const N: usize, S: OdeSystem<N>> Ctx<'_, N, S> {
     /// The right-hand side; `Ok(None)` when it is not finite.
+    #[inline(always)]
     fn f(&mut self, x: f64, y: &[f64; N]) -> Result<Option<[f64; N]>, SolveError<S::Error>> {
         self.evals += 1;
         let k = self.system.rhs(x, y).map_err(SolveError::System)?;

@@ -6,7 +6,7 @@ use proptest::prelude::*;
 use proptest::test_runner::TestRunner;
 use solve::newton::{Const, Differences, DimMin, NewtonConfig, Solution, WithJacobian, solve, solve_warm};
 use solve::root::{RootConfig, find_root};
-use solve::{Preset, SolveError};
+use solve::{NewtonPoint, Preset, SolveError};
 use std::cell::RefCell;
 use std::convert::Infallible;
 
@@ -127,9 +127,9 @@ fn line_search_rescues_divergent_start() {
             ..plain
         },
     ) {
-        Err(SolveError::NewtonNotConverged { iterations, x, .. }) => {
+        Err(SolveError::NewtonNotConverged { iterations, at, .. }) => {
             assert_eq!(iterations, 3);
-            assert!(x[0].abs() > 5.0, "{x:?}");
+            assert!(at.x[0].abs() > 5.0, "{:?}", at.x);
         }
         other => panic!("{other:?}"),
     }
@@ -311,7 +311,7 @@ fn typed_failures() {
         assert_eq!(
             e,
             SolveError::SingularJacobian {
-                x: vec![0.5, 0.25],
+                x: vec![0.5, 0.25].into(),
                 rcond: 0.0,
                 min_rcond: 1e-12
             }
@@ -348,12 +348,8 @@ fn typed_failures() {
     println!("{e}");
     assert!(e.to_string().contains("after 2 iterations"));
     match e {
-        SolveError::NewtonNotConverged {
-            iterations,
-            x,
-            residual,
-            ..
-        } => {
+        SolveError::NewtonNotConverged { iterations, at, .. } => {
+            let NewtonPoint { x, residual } = *at;
             assert_eq!(iterations, 2);
             assert_eq!(residual, circle(&[x[0], x[1]]).to_vec());
             assert!(max_abs(&[residual[0], residual[1]]) > 0.0);
@@ -390,11 +386,10 @@ fn typed_failures() {
     ) {
         Err(SolveError::LineSearchFailed {
             iterations: 0,
-            x,
-            residual,
+            at,
             step,
         }) => {
-            assert_eq!((x, residual, step), (vec![1.5], vec![1.5f64.atan()], 1.0));
+            assert_eq!((at.x, at.residual, step), (vec![1.5], vec![1.5f64.atan()], 1.0));
         }
         other => panic!("{other:?}"),
     }
@@ -430,15 +425,15 @@ fn typed_failures() {
     // in an undamped step (ln from 3 steps to −0.30). Damped, the NaN trial is backtracked.
     let nan = |_: &[f64; 1]| Ok::<_, Infallible>([f64::NAN]);
     match solve(&nan, [1.0], &cfg1) {
-        Err(SolveError::NonFiniteResidual { x, residual }) => {
-            assert_eq!(x, vec![1.0]);
-            assert!(residual[0].is_nan());
+        Err(SolveError::NonFiniteResidual { at }) => {
+            assert_eq!(at.x, vec![1.0]);
+            assert!(at.residual[0].is_nan());
         }
         other => panic!("{other:?}"),
     }
     let edge = |x: &[f64; 1]| Ok::<_, Infallible>([if x[0] > 1.0 { f64::NAN } else { x[0] - 2.0 }]);
     match solve(&edge, [1.0], &cfg1) {
-        Err(SolveError::NonFiniteResidual { x, .. }) => assert!(x[0] > 1.0),
+        Err(SolveError::NonFiniteResidual { at }) => assert!(at.x[0] > 1.0),
         other => panic!("{other:?}"),
     }
     let ln = |x: &[f64; 1]| Ok::<_, Infallible>([x[0].ln()]);
@@ -450,8 +445,8 @@ fn typed_failures() {
             ..cfg1
         },
     ) {
-        Err(SolveError::NonFiniteResidual { x, residual }) => {
-            assert!(x[0] < 0.0 && residual[0].is_nan(), "{x:?}")
+        Err(SolveError::NonFiniteResidual { at }) => {
+            assert!(at.x[0] < 0.0 && at.residual[0].is_nan(), "{:?}", at.x)
         }
         other => panic!("{other:?}"),
     }
