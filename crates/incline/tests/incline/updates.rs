@@ -65,3 +65,15 @@ fn with_holdup_equals_a_rebuilt_model() {
         ));
     }
 }
+
+/// `InclineError` is returned by value from every right-hand-side evaluation of the column:
+/// it stays at 64 bytes (it grew to 72 when a solver error variant carried vectors inline,
+/// +4 % instructions per solve).
+#[test]
+fn incline_error_stays_small() {
+    assert!(
+        std::mem::size_of::<InclineError>() <= 64,
+        "{} bytes",
+        std::mem::size_of::<InclineError>()
+    );
+}

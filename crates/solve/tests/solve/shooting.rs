@@ -341,3 +341,16 @@ fn every_setting_is_validated() {
         assert_eq!(p.evaluations.get(), 0);
     }
 }
+
+/// The error type travels by value through every ODE step of a shooting residual: variants
+/// that carry vectors box them (`NewtonPoint`), so `SolveError` stays as small as its scalar
+/// variants (inline vectors grew it from 48 to 72 bytes and cost 4 % instructions per Chapter 4
+/// solve).
+#[test]
+fn solve_error_stays_small() {
+    assert!(
+        std::mem::size_of::<SolveError<std::convert::Infallible>>() <= 48,
+        "{} bytes",
+        std::mem::size_of::<SolveError<std::convert::Infallible>>()
+    );
+}
