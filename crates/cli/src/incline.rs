@@ -9,6 +9,7 @@
 use crate::CliError;
 use crate::app::{AppError, Application, ErrorKind, Report};
 use crate::report::{Format, num, to_json};
+use granbc::boundary::spec::SpecError;
 use granbc::plot::{self, PlotSpec};
 use incline::scene::{MethodName, PresetName};
 use incline::{InclineError, Model, Profiles, RootRecord, Scalars, Scene, SolverRecord, SteadyFlows};
@@ -506,9 +507,31 @@ impl Application for Incline {
     }
 }
 
+impl AppError for SpecError {
+    fn kind(&self) -> ErrorKind {
+        match *self {
+            SpecError::OutOfRange { key, value, range } => ErrorKind::OutOfRange {
+                key: key.into(),
+                value,
+                range: range.into(),
+            },
+            SpecError::KeyChoice { keys, reason } => ErrorKind::KeyChoice {
+                keys: keys.into(),
+                reason: reason.into(),
+            },
+            SpecError::NotPositiveSemidefinite { .. } => ErrorKind::KeyChoice {
+                keys: "vibration.statistical.b12, b13, b23 (or zeta_deg)".into(),
+                reason: self.to_string(),
+            },
+            SpecError::Boundary(_) => ErrorKind::Failed,
+        }
+    }
+}
+
 impl AppError for InclineError {
     fn kind(&self) -> ErrorKind {
         match *self {
+            InclineError::Vibration(ref spec) => spec.kind(),
             InclineError::OutOfRange { key, value, range } => ErrorKind::OutOfRange {
                 key: key.into(),
                 value,

@@ -1,6 +1,7 @@
 //! The incline layer's error type.
 
 use boundary::BoundaryError;
+use boundary::spec::SpecError;
 use geometry::GeometryError;
 use kinetic::KineticError;
 use solve::SolveError;
@@ -108,15 +109,10 @@ pub enum InclineError {
         "the base energy residual vanishes for every w_top (no energy supply or dissipation): the temperature is undetermined"
     )]
     Indeterminate,
-    /// The vibration's second moment B is not positive semidefinite (|b_ij| above
-    /// √(V_i² V_j²)), eq. (3.41).
-    #[error(
-        "scene keys vibration.statistical.b12, b13, b23 (or zeta_deg): the second moment B is not positive semidefinite (smallest principal minor {min_minor:e}); |b_ij| must not exceed sqrt(V_i^2 V_j^2)"
-    )]
-    VibrationNotPositive {
-        /// The smallest principal minor of B.
-        min_minor: f64,
-    },
+    /// The vibration spec could not be built; the spec's error names the scene key
+    /// (`vibration.statistical.vn2`, …).
+    #[error(transparent)]
+    Vibration(#[from] SpecError),
     /// A closure error.
     #[error(transparent)]
     Kinetic(#[from] KineticError),

@@ -10,7 +10,6 @@
 //! `[solver.ode]`, `[solver.root]`, `[solver.scan]`, `[solver.checks]` ([`SolverSettings`]),
 //! and `[profile]`. Each group validates itself and names its keys.
 
-use boundary::spec::SpecError;
 use boundary::vibration::Vibration;
 use geometry::{BumpyWall, GeometryError};
 use serde::{Deserialize, Serialize};
@@ -788,21 +787,6 @@ impl Base {
                 keys: "base.theta, base.d, base.s, base.sigma",
                 reason: "give either theta alone or all of d, s and sigma",
             }),
-        }
-    }
-}
-
-/// A spec error under its scene key, as the scene's other errors (the same variants and
-/// messages as every other key).
-impl From<SpecError> for InclineError {
-    fn from(e: SpecError) -> Self {
-        match e {
-            SpecError::OutOfRange { key, value, range } => InclineError::OutOfRange { key, value, range },
-            SpecError::KeyChoice { keys, reason } => InclineError::KeyChoice { keys, reason },
-            SpecError::NotPositiveSemidefinite { min_minor } => {
-                InclineError::VibrationNotPositive { min_minor }
-            }
-            SpecError::Boundary(b) => InclineError::Boundary(b),
         }
     }
 }

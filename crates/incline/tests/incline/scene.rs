@@ -1,5 +1,6 @@
 //! Scene validation: every error names the key and the allowed range.
 
+use boundary::spec::SpecError;
 use incline::scene::{StatisticalVibration, VibrationSpec};
 use incline::{InclineError, Model, Scene, catalogue};
 
@@ -267,7 +268,7 @@ fn vibration_errors_come_from_boundary_and_name_the_scene_key() {
     assert!(
         matches!(
             s.validate(),
-            Err(InclineError::OutOfRange { key: "vibration.statistical.vt2 + vn2 + vtau2", value, .. }) if value == 5.0
+            Err(InclineError::Vibration(SpecError::OutOfRange { key: "vibration.statistical.vt2 + vn2 + vtau2", value, .. })) if value == 5.0
         ),
         "{:?}",
         s.validate()
@@ -282,10 +283,10 @@ fn vibration_errors_come_from_boundary_and_name_the_scene_key() {
     });
     assert!(matches!(
         s.validate(),
-        Err(InclineError::OutOfRange {
+        Err(InclineError::Vibration(SpecError::OutOfRange {
             key: "vibration.statistical.vn2",
             ..
-        })
+        }))
     ));
 }
 
