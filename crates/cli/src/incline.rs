@@ -519,9 +519,11 @@ impl AppError for SpecError {
                 keys: keys.into(),
                 reason: reason.into(),
             },
-            SpecError::NotPositiveSemidefinite { .. } => ErrorKind::KeyChoice {
+            SpecError::NotPositiveSemidefinite { min_minor } => ErrorKind::KeyChoice {
                 keys: "vibration.statistical.b12, b13, b23 (or zeta_deg)".into(),
-                reason: self.to_string(),
+                reason: format!(
+                    "the second moment B is not positive semidefinite (smallest principal minor {min_minor:e}); |b_ij| must not exceed sqrt(V_i^2 V_j^2)"
+                ),
             },
             SpecError::Boundary(_) => ErrorKind::Failed,
         }

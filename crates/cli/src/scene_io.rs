@@ -240,13 +240,16 @@ pub fn set_key(table: &mut toml::Table, key: &str, value: f64) -> Result<(), Cli
             .as_table_mut()
             .ok_or_else(|| bad(format!("`{p}` is not a table")))?;
     }
+    let integral = value.fract() == 0.0 && value.abs() <= 9.0e15;
     let new = match t.get(leaf) {
-        Some(toml::Value::Integer(_)) => {
-            if value.fract() != 0.0 || value.abs() > 9.0e15 {
-                return Err(bad(format!("takes an integer, got {value}")));
-            }
-            toml::Value::Integer(value as i64)
+        Some(toml::Value::Integer(_)) if !integral => {
+            return Err(bad(format!("takes an integer, got {value}")));
         }
+        Some(toml::Value::Integer(_)) => toml::Value::Integer(value as i64),
+        // A key the document does not have yet: an integral value is written as an integer,
+        // which an integer key needs and a float key also reads (e.g. `solver.scan.points`,
+        // absent from most scenes, swept 24, 48, 72).
+        None if integral => toml::Value::Integer(value as i64),
         _ => toml::Value::Float(value),
     };
     t.insert(leaf.clone(), new);

@@ -202,3 +202,17 @@ fn old_flat_solver_keys_are_refused_by_name() {
     let e = parse_scene::<Incline>(&format!("{}\n[solver.ode]\nscan_rtol = 1e-4\n", fig09())).unwrap_err();
     assert_eq!(e.key(), Some("solver.ode.scan_rtol"), "{e}");
 }
+
+/// A vibration whose second moment is not positive semidefinite names the off-diagonal keys
+/// once, with the smallest principal minor.
+#[test]
+fn a_non_positive_vibration_names_its_keys_once() {
+    let vib = "[vibration.statistical]\nalpha = 1.0\nvt2 = 3.0\nvn2 = 0.0\nvtau2 = 0.0\nb12 = 0.5\n[flow]";
+    let e = parse_scene::<Incline>(&fig09().replace("[flow]", vib)).unwrap_err();
+    let msg = e.to_string();
+    assert!(matches!(e, CliError::KeyChoice { .. }), "{msg}");
+    assert_eq!(e.key(), Some("vibration.statistical.b12, b13, b23 (or zeta_deg)"));
+    assert_eq!(msg.matches("scene keys").count(), 1, "{msg}");
+    assert!(msg.contains("smallest principal minor"), "{msg}");
+    assert_eq!(e.exit_code(), 2);
+}

@@ -134,3 +134,40 @@ fn points_without_a_flow_are_rows_not_failures() {
     assert_eq!(csv.lines().count(), 1 + 3 + 1);
     assert!(csv.lines().last().unwrap().ends_with('"'), "{csv}");
 }
+
+/// A swept key the scene file does not set yet: an integer key (`solver.scan.points`, absent
+/// from the examples) takes the integral grid values, and a float key absent from the file
+/// reads an integral value too.
+#[test]
+fn keys_absent_from_the_file_take_integral_values() {
+    let doc = load_scene::<Incline>(&example("fig4_09_three_flows")).unwrap();
+    assert!(
+        doc.table.get("solver").is_none(),
+        "the example sets no solver keys"
+    );
+    let mut table = doc.table.clone();
+    granbc_cli::scene_io::set_key(&mut table, "solver.scan.points", 24.0).unwrap();
+    granbc_cli::scene_io::set_key(&mut table, "solver.checks.energy_tolerance", 1.0).unwrap();
+    let scene = granbc_cli::scene_io::scene_from_table::<Incline>(&table).unwrap();
+    assert_eq!(scene.solver.scan.points, Some(24));
+    assert_eq!(scene.solver.checks.energy_tolerance, 1.0);
+    // The integer key refuses a fractional value, once it is in the document.
+    let e = granbc_cli::scene_io::set_key(&mut table, "solver.scan.points", 24.5).unwrap_err();
+    assert_eq!(e.key(), Some("solver.scan.points"), "{e}");
+    // And a whole sweep over it runs (every point has the three flows of Fig. 4.9).
+    let spec = SweepSpec {
+        axes: vec![Axis {
+            key: "solver.scan.points".into(),
+            from: 24.0,
+            to: 72.0,
+            steps: 3,
+            log: false,
+        }],
+        complement: None,
+        same: vec![],
+    };
+    let table = run_sweep(&doc, &spec, false).unwrap();
+    for p in &table.points {
+        assert_eq!(p.outcome.as_ref().map(Vec::len), Ok(3), "{:?}", p.params);
+    }
+}
