@@ -41,7 +41,8 @@ pub struct EnergyBalance {
     pub dissipation: f64,
     /// ∫Γ dY by composite Gauss–Legendre on the dense output.
     pub dissipation_quadrature: f64,
-    /// (base_supply + gravity_work − dissipation)/scale, scale = the largest |term|.
+    /// (base_supply + gravity_work − dissipation)/scale, scale = the gross throughput
+    /// |F| + |D| + |M₁v| + |gravity_work| + |dissipation|.
     pub relative_residual: f64,
     /// (M₁ + S(0))/P(0): the tangential balance (4.20) checked with the rates.
     pub tangential_residual: f64,
@@ -117,20 +118,27 @@ fn base_supply(
     Ok((rates.f - rates.d + rates.m[0] * base.slip, rates, p0, co))
 }
 
+/// The scale of the global energy balance: the gross energy throughput
+/// |F| + |D| + |M₁v| + |∫Su' dY| + |∫Γ dY|, every term that enters or leaves, not their net.
+/// In the elastic limit (e → 1, Γ → 0, on a bed with no gravity work) the net supply
+/// F − D + M₁v itself tends to zero, and a residual scaled by it would reject the true flow;
+/// the gross throughput stays finite wherever the base vibrates or the flow moves.
+fn energy_scale(rates: &Rates, slip: f64, gravity_work: f64, dissipation: f64) -> f64 {
+    (rates.f.abs() + rates.d.abs() + (rates.m[0] * slip).abs() + gravity_work.abs() + dissipation.abs())
+        .max(f64::MIN_POSITIVE)
+}
+
 /// The relative residual of the global energy balance alone (module docs),
-/// (F − D + M₁v + ∫Su' dY − ∫Γ dY)/scale with the integrals the ODE carries: the cheap test
-/// [`Model::solve`] applies to every solution it returns (see `solver.checks.energy_tolerance`).
+/// (F − D + M₁v + ∫Su' dY − ∫Γ dY)/scale (the gross throughput, `energy_scale`) with the
+/// integrals the ODE carries: the cheap test [`Model::solve`] applies to every solution it
+/// returns (see `solver.checks.energy_tolerance`).
 ///
 /// # Errors
 /// Closure or boundary errors at the base state.
 pub fn energy_residual(model: &Model, sol: &Solution) -> Result<f64, InclineError> {
-    let (supply, ..) = base_supply(model, sol)?;
+    let (supply, rates, ..) = base_supply(model, sol)?;
     let yb = sol.base.y;
-    let scale = supply
-        .abs()
-        .max(yb[7].abs())
-        .max(yb[6].abs())
-        .max(f64::MIN_POSITIVE);
+    let scale = energy_scale(&rates, sol.base.slip, yb[7], yb[6]);
     Ok((supply + yb[7] - yb[6]) / scale)
 }
 
@@ -159,11 +167,7 @@ pub fn energy_balance(model: &Model, sol: &Solution) -> Result<EnergyBalance, In
         let (nu, w, _) = model.fields(s);
         Ok(closure.eval(nu)?.dissipation(w, e)?)
     })?;
-    let scale = base_supply
-        .abs()
-        .max(gravity_work.abs())
-        .max(dissipation.abs())
-        .max(f64::MIN_POSITIVE);
+    let scale = energy_scale(&rates, base.slip, gravity_work, dissipation);
     Ok(EnergyBalance {
         base_supply,
         base_flux,
