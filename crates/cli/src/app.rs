@@ -60,8 +60,11 @@ pub trait AppError: std::error::Error + Send + Sync + 'static {
 
 /// The result of `granbc run` for one scene.
 pub trait Report: Serialize {
-    /// A human-readable summary (what `run` prints without `--out`).
+    /// A human-readable summary (what `run` prints without `--out` and `--format`).
     fn summary(&self) -> String;
+    /// The scalar table as CSV: a header, then one row per solution (what `run --format csv`
+    /// prints without `--out`).
+    fn csv(&self) -> String;
     /// The files `run --out DIR` writes, as (file name, text): the JSON object, or the CSV
     /// tables; with `plot`, SVG plots too.
     ///
@@ -69,7 +72,9 @@ pub trait Report: Serialize {
     /// A [`CliError`] if a table cannot be produced.
     fn files(&self, format: Format, plot: bool) -> Result<Vec<(String, String)>, CliError>;
 
-    /// Writes [`Self::files`] into `dir` (created if needed); returns the paths written.
+    /// Writes [`Self::files`] into `dir` (created if needed), atomically and removing the
+    /// files an earlier `run` wrote there and this one does not
+    /// ([`crate::report::write_files`]); returns the paths written.
     ///
     /// # Errors
     /// [`CliError::Io`] and those of [`Self::files`].
@@ -79,7 +84,7 @@ pub trait Report: Serialize {
         format: Format,
         plot: bool,
     ) -> Result<Vec<std::path::PathBuf>, CliError> {
-        crate::report::write_files(dir, &self.files(format, plot)?)
+        crate::report::write_files(dir, "run", &self.files(format, plot)?)
     }
 }
 

@@ -29,9 +29,10 @@ pub enum Command {
         /// Write files into this folder instead of printing a summary.
         #[arg(long)]
         out: Option<PathBuf>,
-        /// File format with --out.
-        #[arg(long, value_enum, default_value_t = Format::Csv)]
-        format: Format,
+        /// Output format: with --out the files written (default csv); without, what is printed
+        /// on stdout (default: a readable summary; csv: the scalar table; json: the JSON object).
+        #[arg(long, value_enum)]
+        format: Option<Format>,
         /// Also write SVG plots of nu, w and u against Y (with --out).
         #[arg(long)]
         plot: bool,
@@ -108,7 +109,7 @@ fn stdout(text: &str) -> Result<(), CliError> {
 struct RunVisit {
     text: String,
     out: Option<PathBuf>,
-    format: Format,
+    format: Option<Format>,
     plot: bool,
 }
 
@@ -119,15 +120,16 @@ impl AppVisitor for RunVisit {
         let report = A::run(&doc.scene)?;
         match self.out {
             Some(dir) => {
-                for f in report.write(&dir, self.format, self.plot)? {
+                for f in report.write(&dir, self.format.unwrap_or(Format::Csv), self.plot)? {
                     eprintln!("wrote {}", f.display());
                 }
                 Ok(())
             }
-            None if self.plot => Err(CliError::Sweep("--plot needs --out DIR".into())),
+            None if self.plot => Err(CliError::Run("--plot needs --out DIR (plots are files)".into())),
             None => match self.format {
-                Format::Json => stdout(&crate::report::to_json(&report)?),
-                Format::Csv => stdout(&report.summary()),
+                Some(Format::Json) => stdout(&crate::report::to_json(&report)?),
+                Some(Format::Csv) => stdout(&report.csv()),
+                None => stdout(&report.summary()),
             },
         }
     }
@@ -152,9 +154,13 @@ impl AppVisitor for SweepVisit {
                 for f in table.write(&dir, self.format)? {
                     eprintln!("wrote {}", f.display());
                 }
-                Ok(())
             }
-            None => stdout(&table.text(self.format)?),
+            None => stdout(&table.text(self.format)?)?,
+        }
+        // The table is written either way; a sweep in which no point has a solution fails.
+        match table.failure_summary() {
+            Some(summary) => Err(CliError::NoPointSolved(summary)),
+            None => Ok(()),
         }
     }
 }
@@ -169,6 +175,18 @@ impl AppVisitor for DescribeVisit {
     fn visit<A: Application>(self) -> Result<(), CliError> {
         let doc = parse_scene::<A>(&self.text)?;
         stdout(&A::describe(&doc.scene)?)
+    }
+}
+
+impl Cli {
+    /// True when the command's output is JSON (`--format json`): a failure is then also
+    /// printed as a JSON object on stdout ([`CliError::json`]).
+    pub fn wants_json(&self) -> bool {
+        match &self.command {
+            Command::Run { format, .. } => *format == Some(Format::Json),
+            Command::Sweep { format, .. } => *format == Format::Json,
+            Command::Describe { .. } => false,
+        }
     }
 }
 

@@ -72,6 +72,12 @@ pub enum CliError {
     /// A sweep request that cannot be carried out.
     #[error("sweep: {0}")]
     Sweep(String),
+    /// No point of a sweep has a solution (the table, with each point's reason, was written).
+    #[error("{0}")]
+    NoPointSolved(String),
+    /// A run request that cannot be carried out (e.g. `--plot` without `--out`).
+    #[error("run: {0}")]
+    Run(String),
     /// Any other failure of the model or the solver (reported by the application).
     #[error(transparent)]
     Failed(Box<dyn std::error::Error + Send + Sync>),
@@ -95,9 +101,31 @@ impl CliError {
     pub fn exit_code(&self) -> u8 {
         match self {
             CliError::Io { .. } => 1,
-            CliError::NoSolution { .. } | CliError::Failed(_) => 3,
+            CliError::NoSolution { .. } | CliError::NoPointSolved(_) | CliError::Failed(_) => 3,
             _ => 2,
         }
+    }
+
+    /// The failure as a JSON object (what `--format json` prints on stdout besides the message
+    /// on stderr): `{ "error": { "message", "key", "value", "range", "exit_code" } }`, with
+    /// `key`, `value`, `range` null where the error names none.
+    pub fn json(&self) -> String {
+        let (value, range) = match self {
+            CliError::OutOfRange { value, range, .. } => (Some(*value), Some(range.as_str())),
+            _ => (None, None),
+        };
+        let obj = serde_json::json!({
+            "error": {
+                "message": self.to_string(),
+                "key": self.key(),
+                "value": value,
+                "range": range,
+                "exit_code": self.exit_code(),
+            }
+        });
+        let mut s = serde_json::to_string_pretty(&obj).unwrap_or_else(|_| "{}".into());
+        s.push('\n');
+        s
     }
 
     /// The scene key this error names, if any.

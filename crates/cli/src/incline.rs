@@ -446,6 +446,10 @@ impl Report for RunReport {
         RunReport::summary(self)
     }
 
+    fn csv(&self) -> String {
+        self.scalars_csv()
+    }
+
     /// `result.json`, or `scalars.csv` and `profile_1.csv`, …; with `plot`, `nu.svg`,
     /// `w.svg`, `u.svg`.
     fn files(&self, format: Format, plot: bool) -> Result<Vec<(String, String)>, CliError> {

@@ -5,9 +5,14 @@ use std::process::ExitCode;
 
 fn main() -> ExitCode {
     let cli = granbc_cli::cli::Cli::parse();
+    let json = cli.wants_json();
     match granbc_cli::cli::execute(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
+            // A failed sweep has already printed its table (each point's reason in it).
+            if json && !matches!(e, granbc_cli::CliError::NoPointSolved(_)) {
+                print!("{}", e.json());
+            }
             eprintln!("error: {e}");
             let mut source = std::error::Error::source(&e);
             while let Some(s) = source {

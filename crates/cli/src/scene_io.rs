@@ -214,12 +214,12 @@ pub fn canonical_key(table: &toml::Table, key: &str) -> String {
     resolve(table, key).join(".")
 }
 
-/// Sets the dotted key to `value` in the document (creating tables on the way), keeping an
-/// integer key an integer when `value` is integral.
+/// Sets the dotted key to `value` in the document (creating tables on the way), as an integer
+/// when `value` is integral and the key is an integer or not set yet, else as a float (an
+/// integer key given a fractional value is then refused by the scene, naming the key).
 ///
 /// # Errors
-/// [`CliError::BadValue`] when a prefix of the key is not a table, or an integer key gets a
-/// non-integral value.
+/// [`CliError::BadValue`] when a prefix of the key is not a table.
 pub fn set_key(table: &mut toml::Table, key: &str, value: f64) -> Result<(), CliError> {
     let parts = resolve(table, key);
     let bad = |message: String| CliError::BadValue {
@@ -240,16 +240,13 @@ pub fn set_key(table: &mut toml::Table, key: &str, value: f64) -> Result<(), Cli
             .as_table_mut()
             .ok_or_else(|| bad(format!("`{p}` is not a table")))?;
     }
+    // An integral value is written as an integer where the document has an integer or no
+    // value yet (an integer key needs it, a float key reads it: `solver.scan.points`, absent
+    // from most scenes, swept 24, 48, 72); anything else as a float, which the scene type then
+    // accepts or refuses by key (`phi_deg = 25` in a file can be swept to 22.5).
     let integral = value.fract() == 0.0 && value.abs() <= 9.0e15;
     let new = match t.get(leaf) {
-        Some(toml::Value::Integer(_)) if !integral => {
-            return Err(bad(format!("takes an integer, got {value}")));
-        }
-        Some(toml::Value::Integer(_)) => toml::Value::Integer(value as i64),
-        // A key the document does not have yet: an integral value is written as an integer,
-        // which an integer key needs and a float key also reads (e.g. `solver.scan.points`,
-        // absent from most scenes, swept 24, 48, 72).
-        None if integral => toml::Value::Integer(value as i64),
+        Some(toml::Value::Integer(_)) | None if integral => toml::Value::Integer(value as i64),
         _ => toml::Value::Float(value),
     };
     t.insert(leaf.clone(), new);

@@ -262,6 +262,32 @@ struct JsonSweep<'a, Sc, Se, S> {
 }
 
 impl<A: Application> SweepTable<A> {
+    /// When every point failed: a summary of the failures (how many points, and each distinct
+    /// reason with its count, most frequent first); `None` when a point has a solution.
+    pub fn failure_summary(&self) -> Option<String> {
+        if self.points.is_empty() || self.points.iter().any(|p| p.outcome.is_ok()) {
+            return None;
+        }
+        let mut reasons: Vec<(&str, usize)> = Vec::new();
+        for p in &self.points {
+            if let Err(e) = &p.outcome {
+                match reasons.iter_mut().find(|(r, _)| *r == e.as_str()) {
+                    Some((_, n)) => *n += 1,
+                    None => reasons.push((e.as_str(), 1)),
+                }
+            }
+        }
+        reasons.sort_by_key(|r| std::cmp::Reverse(r.1));
+        let mut s = format!(
+            "no point of the sweep has a solution ({} points)",
+            self.points.len()
+        );
+        for (r, n) in reasons {
+            let _ = write!(s, "\n  {n} × {r}");
+        }
+        Some(s)
+    }
+
     /// The CSV table: the axis keys, `label`, the scalars and `error`; one row per solution
     /// (a point with several flows has several rows), one row with the error for a point with
     /// none.
@@ -353,6 +379,6 @@ impl<A: Application> SweepTable<A> {
             Format::Csv => "sweep.csv",
             Format::Json => "sweep.json",
         };
-        report::write_files(dir, &[(name.to_string(), self.text(format)?)])
+        report::write_files(dir, "sweep", &[(name.to_string(), self.text(format)?)])
     }
 }

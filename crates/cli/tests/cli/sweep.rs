@@ -151,9 +151,16 @@ fn keys_absent_from_the_file_take_integral_values() {
     let scene = granbc_cli::scene_io::scene_from_table::<Incline>(&table).unwrap();
     assert_eq!(scene.solver.scan.points, Some(24));
     assert_eq!(scene.solver.checks.energy_tolerance, 1.0);
-    // The integer key refuses a fractional value, once it is in the document.
-    let e = granbc_cli::scene_io::set_key(&mut table, "solver.scan.points", 24.5).unwrap_err();
+    // The integer key refuses a fractional value, naming itself.
+    granbc_cli::scene_io::set_key(&mut table, "solver.scan.points", 24.5).unwrap();
+    let e = granbc_cli::scene_io::scene_from_table::<Incline>(&table).unwrap_err();
     assert_eq!(e.key(), Some("solver.scan.points"), "{e}");
+    // A float key written as an integer in the file takes fractional values.
+    let mut t = doc.table.clone();
+    granbc_cli::scene_io::set_key(&mut t, "flow.phi_deg", 14.0).unwrap();
+    granbc_cli::scene_io::set_key(&mut t, "flow.phi_deg", 13.75).unwrap();
+    let s = granbc_cli::scene_io::scene_from_table::<Incline>(&t).unwrap();
+    assert_eq!(s.flow.phi_deg, 13.75);
     // And a whole sweep over it runs (every point has the three flows of Fig. 4.9).
     let spec = SweepSpec {
         axes: vec![Axis {
