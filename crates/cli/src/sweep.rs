@@ -67,14 +67,25 @@ impl Axis {
                     self.from
                 } else {
                     let t = i as f64 / (n - 1) as f64;
-                    if self.log {
+                    snap(if self.log {
                         (self.from.ln() + t * (self.to.ln() - self.from.ln())).exp()
                     } else {
                         self.from + t * (self.to - self.from)
-                    }
+                    })
                 }
             })
             .collect())
+    }
+}
+
+/// A grid value within 4 ulps of a 12-significant-digit decimal is that decimal: the rounding
+/// of exp/ln or of the interpolation (4.999999999999999 for the 5 of 2.5, 5, 10, 20;
+/// 0.30000000000000004) is not the user's value. Values farther from such a decimal (e.g.
+/// 2.5·2^(1/3)) are kept as computed.
+fn snap(v: f64) -> f64 {
+    match format!("{v:.11e}").parse::<f64>() {
+        Ok(r) if (r - v).abs() <= 4.0 * f64::EPSILON * v.abs() => r,
+        _ => v,
     }
 }
 

@@ -178,3 +178,30 @@ fn keys_absent_from_the_file_take_integral_values() {
         assert_eq!(p.outcome.as_ref().map(Vec::len), Ok(3), "{:?}", p.params);
     }
 }
+
+/// Grid values are the user's numbers: a log grid 2.5 … 20 in 4 steps is exactly 2.5, 5, 10,
+/// 20 (not 4.999999999999999), a uniform 0 … 0.3 in 4 steps exactly 0, 0.1, 0.2, 0.3; values
+/// that are not short decimals stay as computed.
+#[test]
+fn grid_values_hit_round_numbers_exactly() {
+    let axis = |from: f64, to: f64, steps: usize, log: bool| Axis {
+        key: "flow.m_t".into(),
+        from,
+        to,
+        steps,
+        log,
+    };
+    assert_eq!(axis(2.5, 20.0, 4, true).values().unwrap(), [2.5, 5.0, 10.0, 20.0]);
+    assert_eq!(axis(0.0, 0.3, 4, false).values().unwrap(), [0.0, 0.1, 0.2, 0.3]);
+    assert_eq!(
+        axis(1e-3, 1.0, 4, true).values().unwrap(),
+        [1e-3, 1e-2, 1e-1, 1.0]
+    );
+    let v = axis(1.0, 2.0, 3, true).values().unwrap();
+    assert_eq!(
+        v[1],
+        (0.5 * 2f64.ln()).exp(),
+        "an irrational point is kept as computed"
+    );
+    assert!((v[1] - std::f64::consts::SQRT_2).abs() < 4.0 * f64::EPSILON);
+}
