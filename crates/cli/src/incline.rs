@@ -195,7 +195,7 @@ pub fn run_scene(scene: &Scene) -> Result<RunReport, CliError> {
 /// the steady range in φ at the scene's hold-up ([`incline::range::steady_range`]).
 fn no_flow_hint(model: &Model, e: &InclineError) -> Option<String> {
     use incline::range::{EndKind, RangeConfig, RangeError, steady_range};
-    let InclineError::NoSteadyState { phi_deg, .. } = *e else {
+    let (InclineError::NoSteadyState { phi_deg, .. } | InclineError::AllRejected { phi_deg, .. }) = *e else {
         return None;
     };
     if phi_deg <= 0.0 {
@@ -573,11 +573,12 @@ impl AppError for InclineError {
                     }
                 ),
             },
-            InclineError::NoBase { .. } | InclineError::Indeterminate | InclineError::Rejected { .. } => {
-                ErrorKind::NoSolution {
-                    message: self.to_string(),
-                }
-            }
+            InclineError::NoBase { .. }
+            | InclineError::Indeterminate
+            | InclineError::Rejected { .. }
+            | InclineError::AllRejected { .. } => ErrorKind::NoSolution {
+                message: self.to_string(),
+            },
             _ => ErrorKind::Failed,
         }
     }

@@ -5,7 +5,7 @@ use boundary::spec::SpecError;
 use geometry::GeometryError;
 use kinetic::KineticError;
 use solve::SolveError;
-use solve::shooting::Rejection;
+use solve::shooting::{Rejected, Rejection};
 use std::convert::Infallible;
 
 /// Why a scene is invalid or a steady flow could not be computed.
@@ -125,6 +125,19 @@ pub enum InclineError {
     /// An invalid solver setting.
     #[error(transparent)]
     SolverConfig(#[from] SolveError<Infallible>),
+    /// The residual changes sign (brackets were found), but every root in them was rejected:
+    /// each bracket with its reason (e.g. an integration artefact failing the energy balance).
+    #[error(
+        "no steady flow at phi = {phi_deg} deg: the base residual changes sign, but every root was rejected: {}",
+        rejections(rejected)
+    )]
+    AllRejected {
+        /// Each bracket (in w_top, or in depth with w_top prescribed) and why its root was
+        /// rejected.
+        rejected: Vec<Rejected<InclineError>>,
+        /// Inclination (degrees).
+        phi_deg: f64,
+    },
     /// The root found near a guess (`Model::solve_near`) failed a check.
     #[error("the steady flow found near w_top = {w_top} was rejected: {reason}")]
     Rejected {
@@ -163,6 +176,15 @@ impl From<SolveError<InclineError>> for InclineError {
             other => InclineError::Solver(Box::new(other)),
         }
     }
+}
+
+/// "[a, b]: reason; …" for [`InclineError::AllRejected`].
+fn rejections(rejected: &[Rejected<InclineError>]) -> String {
+    rejected
+        .iter()
+        .map(|((a, b), r)| format!("[{a}, {b}]: {r}"))
+        .collect::<Vec<_>>()
+        .join("; ")
 }
 
 /// "; residual from a to b", or why there is none, for [`InclineError::NoSteadyState`].

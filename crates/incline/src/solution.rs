@@ -354,6 +354,12 @@ impl Model {
         if roots.indeterminate() {
             return Err(InclineError::Indeterminate);
         }
+        if roots.accepted.is_empty() && !roots.rejected.is_empty() {
+            return Err(InclineError::AllRejected {
+                rejected: roots.rejected,
+                phi_deg: self.scene.flow.phi_deg,
+            });
+        }
         if roots.accepted.is_empty() {
             let (a, b) = self.shooting.range;
             let evaluated: Vec<(f64, f64)> = roots.evaluated().collect();
@@ -520,6 +526,12 @@ impl Model {
                 }),
                 Err(e) => rejected.push((root.bracket, Rejection::Refused(e))),
             }
+        }
+        if solutions.is_empty() && !rejected.is_empty() {
+            return Err(InclineError::AllRejected {
+                rejected,
+                phi_deg: self.scene.flow.phi_deg,
+            });
         }
         if solutions.is_empty() {
             let (z, m) = traj

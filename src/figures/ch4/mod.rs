@@ -367,12 +367,13 @@ struct Point {
     count: usize,
 }
 
-/// All steady flows of a scene; `None` when there is none in the scanned w_top range.
+/// All steady flows of a scene; `None` when there is none in the scanned w_top range (no sign
+/// change, or every root rejected).
 fn solve_all(id: &'static str, sc: &Scene) -> Result<Option<(Model, Vec<Solution>)>, FigureError> {
     let model = Model::new(sc).map_err(err(id))?;
     match model.solve() {
         Ok(f) => Ok(Some((model, f.solutions))),
-        Err(InclineError::NoSteadyState { .. }) => Ok(None),
+        Err(InclineError::NoSteadyState { .. } | InclineError::AllRejected { .. }) => Ok(None),
         Err(e) => Err(FigureError::compute(id, e)),
     }
 }

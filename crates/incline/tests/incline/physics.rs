@@ -3,6 +3,7 @@
 use incline::scene::{MethodName, PresetName, StatisticalVibration};
 use incline::{InclineError, Model, Scene, SteadyFlows, catalogue, checks};
 use solve::ode::Method;
+use solve::shooting::Rejection;
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_3, FRAC_PI_6};
 
 fn normal(alpha: f64, vn2: f64) -> StatisticalVibration {
@@ -336,8 +337,21 @@ fn rk4_false_root_is_rejected_by_the_energy_balance() {
     scene.solver.ode.method = Some(MethodName::Rk4);
     scene.solver.ode.step = Some(0.01);
     let (_, rk) = solve(&scene);
+    // The residual does change sign there: the error says so, with the rejected root and
+    // its reason (issue 9: not "no sign change").
     match rk {
-        Err(InclineError::NoSteadyState { .. }) => {}
+        Err(InclineError::AllRejected { ref rejected, .. }) => {
+            assert_eq!(rejected.len(), 1, "{rejected:?}");
+            assert!(
+                matches!(rejected[0].1, Rejection::Refused(InclineError::EnergyBalance { residual, .. }) if residual < -0.1),
+                "{rejected:?}"
+            );
+            let msg = rk.as_ref().unwrap_err().to_string();
+            assert!(
+                msg.contains("changes sign") && msg.contains("energy balance"),
+                "{msg}"
+            );
+        }
         other => panic!("{other:?}"),
     }
     // With the check relaxed the artefact comes back, with its residual on record.

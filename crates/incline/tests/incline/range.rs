@@ -13,7 +13,7 @@ use std::f64::consts::PI;
 fn has_flow(model: &Model, phi: f64) -> bool {
     match model.with_phi(phi).unwrap().solve() {
         Ok(_) => true,
-        Err(InclineError::NoSteadyState { .. }) => false,
+        Err(InclineError::NoSteadyState { .. } | InclineError::AllRejected { .. }) => false,
         Err(e) => panic!("phi = {phi}: {e}"),
     }
 }
