@@ -195,9 +195,17 @@ pub fn run_scene(scene: &Scene) -> Result<RunReport, CliError> {
 /// the steady range in φ at the scene's hold-up ([`incline::range::steady_range`]).
 fn no_flow_hint(model: &Model, e: &InclineError) -> Option<String> {
     use incline::range::{EndKind, RangeConfig, RangeError, steady_range};
-    let (InclineError::NoSteadyState { phi_deg, .. } | InclineError::AllRejected { phi_deg, .. }) = *e else {
+    // Only where the physics has no flow: a failing integration (a step budget, an
+    // underflowing step) says so itself, and no φ walk would help.
+    let (InclineError::NoSteadyState { phi_deg, .. }
+    | InclineError::NoEvaluablePoint { phi_deg, .. }
+    | InclineError::AllRejected { phi_deg, .. }) = *e
+    else {
         return None;
     };
+    if !e.is_no_flow() {
+        return None;
+    }
     if phi_deg <= 0.0 {
         return Some(
             "The vibration cannot hold this bed in a steady thermalized state in that range; widen solver.scan.w_top_min / solver.scan.w_top_max or change the vibration."
@@ -576,7 +584,8 @@ impl AppError for InclineError {
             InclineError::NoBase { .. }
             | InclineError::Indeterminate
             | InclineError::Rejected { .. }
-            | InclineError::AllRejected { .. } => ErrorKind::NoSolution {
+            | InclineError::AllRejected { .. }
+            | InclineError::NoEvaluablePoint { .. } => ErrorKind::NoSolution {
                 message: self.to_string(),
             },
             _ => ErrorKind::Failed,

@@ -125,6 +125,24 @@ pub enum InclineError {
     /// An invalid solver setting.
     #[error(transparent)]
     SolverConfig(#[from] SolveError<Infallible>),
+    /// The shooting residual could not be evaluated at any scan point: the integration from the
+    /// free surface failed everywhere, for the reason of the first point (e.g. the hold-up is
+    /// not reached, the step budget `solver.ode.max_steps` ran out, the step size underflowed).
+    #[error(
+        "no steady flow at phi = {phi_deg} deg: the integration from the free surface failed at all {points} points of w_top in [{w_min}, {w_max}]; at the first: {cause}"
+    )]
+    NoEvaluablePoint {
+        /// Lower end of the searched w_top range.
+        w_min: f64,
+        /// Upper end.
+        w_max: f64,
+        /// Scan points.
+        points: usize,
+        /// Inclination (degrees).
+        phi_deg: f64,
+        /// Why the first point failed.
+        cause: Box<InclineError>,
+    },
     /// The residual changes sign (brackets were found), but every root in them was rejected:
     /// each bracket with its reason (e.g. an integration artefact failing the energy balance).
     #[error(
@@ -166,6 +184,33 @@ pub enum InclineError {
     /// An integration or root-finding failure; the inner error carries the system's error.
     #[error("solver: {0}")]
     Solver(#[source] Box<SolveError<InclineError>>),
+}
+
+impl InclineError {
+    /// True when the error says the scene has no steady flow (the physics: no sign change, no
+    /// base, every root rejected, or a column that never reaches its hold-up or packs before),
+    /// false for an invalid scene or a numerical failure (a step budget, an underflowing step),
+    /// which must not be read as "no flow" by searches over a parameter.
+    #[must_use]
+    pub fn is_no_flow(&self) -> bool {
+        let physical = |e: &InclineError| {
+            matches!(
+                e,
+                InclineError::HoldupNotReached { .. } | InclineError::ReachedPacking { .. }
+            )
+        };
+        match self {
+            InclineError::NoSteadyState { .. } | InclineError::NoBase { .. } => true,
+            // Every root rejected by the physics (a pole, the energy balance, no bracket at the
+            // preset's tolerances), not by an integration that failed numerically.
+            InclineError::AllRejected { rejected, .. } => rejected.iter().all(|(_, r)| match r {
+                Rejection::NotRefined(SolveError::System(e)) => physical(e),
+                _ => true,
+            }),
+            InclineError::NoEvaluablePoint { cause, .. } => physical(cause),
+            _ => false,
+        }
+    }
 }
 
 impl From<SolveError<InclineError>> for InclineError {

@@ -19,8 +19,8 @@
 //! ([`solve::root::find_root_from`]; on a ±1 indicator Brent's step is always the bisection, so
 //! this is bisection to the root finder's tolerance, `x_tol·max(1, φ)`); scalar roots by Brent
 //! on known bracket values (no solve is spent on the bracket ends). A φ "has no flow" when the
-//! solve reports [`InclineError::NoSteadyState`], [`InclineError::NoBase`] or
-//! [`InclineError::AllRejected`] (sign changes whose roots were all rejected); any other failure
+//! solve's error says so ([`InclineError::is_no_flow`]: no sign change, no base, every root
+//! rejected, a column that never reaches its hold-up); any other failure
 //! is an error ([`RangeError::Model`]), not silently "no flow". Every loop is bounded by a
 //! setting; every result records its settings and its cost in solves.
 
@@ -336,18 +336,14 @@ pub struct SteadyRange {
     pub config: RangeConfig,
 }
 
-/// Whether a solve result is a flow (`Some`), no flow (`None`: [`InclineError::NoSteadyState`],
-/// [`InclineError::NoBase`] or [`InclineError::AllRejected`]) or a failure.
+/// Whether a solve result is a flow (`Some`), no flow (`None`: [`InclineError::is_no_flow`]) or
+/// a failure.
 fn flows_or_none(model: &Model, phi_deg: f64) -> Result<Option<(Model, Vec<Solution>)>, RangeError> {
     let model_err = |source| RangeError::Model { phi_deg, source };
     let m = model.with_phi(phi_deg).map_err(model_err)?;
     match m.solve() {
         Ok(f) => Ok(Some((m, f.solutions))),
-        Err(
-            InclineError::NoSteadyState { .. }
-            | InclineError::NoBase { .. }
-            | InclineError::AllRejected { .. },
-        ) => Ok(None),
+        Err(e) if e.is_no_flow() => Ok(None),
         Err(e) => Err(model_err(e)),
     }
 }

@@ -363,6 +363,15 @@ impl Model {
         if roots.accepted.is_empty() {
             let (a, b) = self.shooting.range;
             let evaluated: Vec<(f64, f64)> = roots.evaluated().collect();
+            if let (true, Some(cause)) = (evaluated.is_empty(), roots.first_error) {
+                return Err(InclineError::NoEvaluablePoint {
+                    w_min: a,
+                    w_max: b,
+                    points: roots.samples.len(),
+                    phi_deg: self.scene.flow.phi_deg,
+                    cause: Box::new(cause),
+                });
+            }
             return Err(InclineError::NoSteadyState {
                 w_min: a,
                 w_max: b,

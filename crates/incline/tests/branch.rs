@@ -261,7 +261,8 @@ fn no_steady_flow_bad_input_and_extremes_are_typed_errors() {
     let mut steep = fig49();
     steep.flow.phi_deg = 20.0;
     let model = Model::new(&steep).unwrap();
-    assert!(matches!(model.solve(), Err(InclineError::NoSteadyState { .. })));
+    // Every column packs or runs out of mass before m_t: no evaluable point, which is no flow.
+    assert!(matches!(model.solve(), Err(ref e @ InclineError::NoEvaluablePoint { .. }) if e.is_no_flow()));
     match flows_at_holdup(&model) {
         Err(BranchError::NoStart { w_top, .. }) => assert!(w_top.is_finite() && w_top > 0.0),
         other => panic!("{other:?}"),

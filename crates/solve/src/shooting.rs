@@ -411,6 +411,9 @@ pub struct Roots<T, E> {
     pub rejected: Vec<Rejected<E>>,
     /// The scan: (x, r) in increasing x; `None` where r could not be evaluated or was not finite.
     pub samples: Vec<(f64, Option<f64>)>,
+    /// The error of the first scan point (in increasing x) where r could not be evaluated, if
+    /// any: what to report when no point could be.
+    pub first_error: Option<E>,
 }
 
 impl<T, E> Roots<T, E> {
@@ -450,10 +453,17 @@ pub fn all_roots<P: Shooting, T>(
     let (a, b) = cfg.range;
     let scan = scan_adaptive_batch(|xs: &[f64]| problem.scan_values(xs), a, b, &cfg.scan)
         .map_err(SolveError::widen)?;
+    let mut first_error = None;
     let samples: Vec<(f64, Option<f64>)> = scan
         .samples
-        .iter()
-        .map(|(x, r)| (*x, r.as_ref().ok().copied().filter(|v| v.is_finite())))
+        .into_iter()
+        .map(|(x, r)| match r {
+            Ok(v) => (x, Some(v).filter(|v| v.is_finite())),
+            Err(e) => {
+                first_error.get_or_insert(e);
+                (x, None)
+            }
+        })
         .collect();
     let value_at = |x: f64| {
         samples
@@ -475,6 +485,7 @@ pub fn all_roots<P: Shooting, T>(
         accepted,
         rejected,
         samples,
+        first_error,
     })
 }
 

@@ -373,7 +373,7 @@ fn solve_all(id: &'static str, sc: &Scene) -> Result<Option<(Model, Vec<Solution
     let model = Model::new(sc).map_err(err(id))?;
     match model.solve() {
         Ok(f) => Ok(Some((model, f.solutions))),
-        Err(InclineError::NoSteadyState { .. } | InclineError::AllRejected { .. }) => Ok(None),
+        Err(e) if e.is_no_flow() => Ok(None),
         Err(e) => Err(FigureError::compute(id, e)),
     }
 }

@@ -3,6 +3,7 @@
 
 mod elastic;
 mod explore;
+mod failures;
 mod physics;
 mod range;
 mod scene;

@@ -6,14 +6,14 @@ use incline::range::{
     CrossingConfig, DenseRangeConfig, EndKind, RangeConfig, RangeError, dense_limits, sign_change,
     steady_range, unique_flow,
 };
-use incline::{InclineError, Model, Scalars, catalogue};
+use incline::{Model, Scalars, catalogue};
 use std::f64::consts::PI;
 
 /// True when the model at φ has a steady flow.
 fn has_flow(model: &Model, phi: f64) -> bool {
     match model.with_phi(phi).unwrap().solve() {
         Ok(_) => true,
-        Err(InclineError::NoSteadyState { .. } | InclineError::AllRejected { .. }) => false,
+        Err(e) if e.is_no_flow() => false,
         Err(e) => panic!("phi = {phi}: {e}"),
     }
 }

@@ -1,0 +1,49 @@
+//! Failures say what they are (issue 9): a step budget or an underflowing step is reported as
+//! such, not as "reached packing or never reached the hold-up", and is not "no flow".
+
+use incline::{InclineError, Model, catalogue};
+
+#[test]
+fn an_exhausted_step_budget_is_named() {
+    let mut s = catalogue::fig4_9_three_flows();
+    s.solver.ode.max_steps = Some(10);
+    let e = Model::new(&s).unwrap().solve().unwrap_err();
+    let msg = e.to_string();
+    match &e {
+        InclineError::NoEvaluablePoint { cause, points, .. } => {
+            assert!(*points >= 2);
+            assert!(cause.to_string().contains("step limit 10"), "{msg}");
+        }
+        other => panic!("{other:?}"),
+    }
+    assert!(
+        msg.contains("failed at all") && msg.contains("step limit 10"),
+        "{msg}"
+    );
+    assert!(!e.is_no_flow(), "a step budget is not the physics");
+}
+
+#[test]
+fn an_underflowing_step_is_named() {
+    let mut s = catalogue::fig4_9_three_flows();
+    s.solver.ode.atol = Some(1e-300);
+    let e = Model::new(&s).unwrap().solve().unwrap_err();
+    let msg = e.to_string();
+    assert!(msg.contains("step size") && msg.contains("too small"), "{msg}");
+    assert!(!msg.contains("never reached the hold-up"), "{msg}");
+    assert!(!e.is_no_flow(), "an underflowing step is not the physics: {msg}");
+}
+
+#[test]
+fn a_column_that_never_reaches_its_holdup_is_no_flow() {
+    // Far above the steady range every column runs out of mass before m_t (the flow
+    // accelerates): that is the physics, and searches read it as "no flow".
+    let s = catalogue::fig4_9_three_flows();
+    let e = Model::new(&s)
+        .unwrap()
+        .with_phi(25.0)
+        .unwrap()
+        .solve()
+        .unwrap_err();
+    assert!(e.is_no_flow(), "{e}");
+}
