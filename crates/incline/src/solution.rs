@@ -307,6 +307,10 @@ impl Shooting for HoldupShooting<'_> {
             .collect()
     }
 
+    fn values(&self, ws: &[f64], fidelity: Fidelity) -> Vec<Result<f64, InclineError>> {
+        ws.par_iter().map(|&w| self.value(w, fidelity)).collect()
+    }
+
     fn pair(&self, [x0, x1]: [f64; 2], fidelity: Fidelity) -> [Result<f64, InclineError>; 2] {
         let (a, b) = rayon::join(|| self.value(x0, fidelity), || self.value(x1, fidelity));
         [a, b]

@@ -28,12 +28,23 @@
 //!    accepted when the secant step from it is below `x_tol + polish_rel_tol·rtol·|x|`; that
 //!    step is the reported error, and the accepted shot is the result.
 //!
+//! # What the scan cannot see ([`resolve`])
+//! Before refining, [`all_roots`] searches every dip of |r| (a local minimum over the samples
+//! without a sign change) for a pair of close roots, and measures the scan's error where its
+//! signs may be noise (at the ends of the evaluable runs where |r| falls towards them, and at
+//! the ends of a scan bracket that does not refine); where |r_scan| is not above
+//! `trust_factor` times that error, the region is re-evaluated at full fidelity on the fine
+//! grid. Roots refined to the same point from two brackets are merged. See the [`resolve`]
+//! module docs.
+//!
 //! If step 3 fails, Brent at full fidelity on brackets around the coarse root (10, 100, 1000
 //! scan rtol wide), then on the scan bracket widened by 0, 1, 2 steps ([`Widen`]). Without a
 //! ladder, only the Brent stage. A sign change that is not a root (a pole: |r| at the refined
 //! point stays above `pole_fraction` of the smaller end value) is rejected.
 
 use std::convert::Infallible;
+
+mod resolve;
 
 use crate::Preset;
 use crate::error::{SolveError, check};
@@ -81,6 +92,12 @@ pub trait Shooting {
     /// application may retry a failed point at a higher fidelity here).
     fn scan_values(&self, xs: &[f64]) -> Vec<Result<f64, Self::Error>> {
         xs.iter().map(|&x| self.value(x, Fidelity::Scan)).collect()
+    }
+
+    /// Values at one fidelity, one per point in order (the full-fidelity rescans of
+    /// [`all_roots`]); sequential by default.
+    fn values(&self, xs: &[f64], fidelity: Fidelity) -> Vec<Result<f64, Self::Error>> {
+        xs.iter().map(|&x| self.value(x, fidelity)).collect()
     }
 
     /// Two values at one fidelity (a paired secant round).
@@ -235,13 +252,32 @@ pub struct ShootingConfig {
     pub near_ratio: f64,
     /// Most evaluations of the outward search, ≥ 1.
     pub near_evaluations: usize,
+    /// Bisections of each edge of the evaluable domain (between a sample where r could be
+    /// evaluated and one where it could not), so that a root next to the edge inside the last
+    /// grid interval is bracketed. ≤ 64.
+    pub edge_evaluations: usize,
+    /// Most evaluations of the search of one dip of |r| for a pair of close roots (0: dips
+    /// are not searched). ≤ 1000.
+    pub dip_evaluations: usize,
+    /// A scan-fidelity value is trusted when |r_scan| exceeds this many times its measured
+    /// error |r_full − r_scan|; elsewhere the region is rescanned at full fidelity. ≥ 1.
+    pub trust_factor: f64,
+    /// The end of an evaluable run of samples is checked at full fidelity when |r| falls
+    /// towards it and is below this fraction of the largest |r| sampled. [0, 1].
+    pub tail_fraction: f64,
+    /// Two roots closer than the larger of their error estimates and this many times |x| are
+    /// one root. [0, 1e-3].
+    pub merge_rel_tol: f64,
 }
 
 impl ShootingConfig {
     /// The refinement settings the Chapter 4 solves were measured with (docs/performance.md):
     /// coarse stage to 10 scan rtol from a first offset of 1 %, candidates accepted at 10 full
     /// rtol, 8 evaluations per paired stage, poles at 1e-3 of the end residuals, an outward
-    /// search by factors 1.05, 1.05², … for at most 80 evaluations.
+    /// search by factors 1.05, 1.05², … for at most 80 evaluations; each edge of the evaluable
+    /// domain bisected 6 times; dips searched with at
+    /// most 20 evaluations, scan values trusted above 10 times their measured error, run
+    /// ends checked below 1 % of the largest |r|, roots merged within 1e-8·|x|.
     pub fn new(range: (f64, f64), scan: ScanConfig, root: RootConfig, ladder: Option<Ladder>) -> Self {
         ShootingConfig {
             range,
@@ -255,6 +291,11 @@ impl ShootingConfig {
             pole_fraction: 1e-3,
             near_ratio: 1.05,
             near_evaluations: 80,
+            edge_evaluations: 6,
+            dip_evaluations: 20,
+            trust_factor: 10.0,
+            tail_fraction: 1e-2,
+            merge_rel_tol: 1e-8,
         }
     }
 
@@ -313,6 +354,36 @@ impl ShootingConfig {
             "near_evaluations",
             self.near_evaluations as f64,
             ">= 1",
+        )?;
+        check(
+            self.edge_evaluations <= 64,
+            "edge_evaluations",
+            self.edge_evaluations as f64,
+            "<= 64",
+        )?;
+        check(
+            self.dip_evaluations <= 1000,
+            "dip_evaluations",
+            self.dip_evaluations as f64,
+            "<= 1000",
+        )?;
+        check(
+            self.trust_factor.is_finite() && self.trust_factor >= 1.0,
+            "trust_factor",
+            self.trust_factor,
+            "finite, >= 1",
+        )?;
+        check(
+            (0.0..=1.0).contains(&self.tail_fraction),
+            "tail_fraction",
+            self.tail_fraction,
+            "[0, 1]",
+        )?;
+        check(
+            (0.0..=1e-3).contains(&self.merge_rel_tol),
+            "merge_rel_tol",
+            self.merge_rel_tol,
+            "[0, 1e-3]",
         )
     }
 
@@ -414,6 +485,23 @@ pub struct Roots<T, E> {
     /// The error of the first scan point (in increasing x) where r could not be evaluated, if
     /// any: what to report when no point could be.
     pub first_error: Option<E>,
+    /// What resolving the scan cost and found (module docs, "What the scan cannot see").
+    pub resolution: Resolution,
+}
+
+/// What [`all_roots`] did beyond the scan and the refinement of its brackets.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Resolution {
+    /// Edges of the evaluable domain bisected are counted in `evaluations`; dips of |r|
+    /// searched for a pair of close roots.
+    pub dips: usize,
+    /// Regions [a, b] re-evaluated at full fidelity because the scan's signs were not
+    /// trusted there.
+    pub rescanned: Vec<(f64, f64)>,
+    /// Roots merged into another (refined to the same point from two brackets).
+    pub merged: usize,
+    /// Residual evaluations spent on dips, error measurements and rescans.
+    pub evaluations: usize,
 }
 
 impl<T, E> Roots<T, E> {
@@ -438,9 +526,12 @@ impl<T, E> Roots<T, E> {
 }
 
 /// Every root of `problem` in `cfg.range`: the adaptive scan at scan fidelity
-/// ([`Shooting::scan_values`]), each sign-change bracket refined by [`root_in_bracket`]
-/// (widened by grid spacings in the Brent fall-back) and passed to `accept`, which turns the
-/// found root into the caller's result or refuses it.
+/// ([`Shooting::scan_values`]); its dips searched and its untrusted regions rescanned at full
+/// fidelity (module docs, "What the scan cannot see"); each sign-change bracket refined by
+/// [`root_in_bracket`] (widened by grid spacings in the Brent fall-back; a bracket that does
+/// not refine has its scan error measured and may be rescanned); coincident roots merged;
+/// and each root, in increasing x, passed to `accept`, which turns it into the caller's result
+/// or refuses it.
 ///
 /// # Errors
 /// `InvalidConfig` for bad settings (refinement failures are rejections, not errors).
@@ -454,38 +545,85 @@ pub fn all_roots<P: Shooting, T>(
     let scan = scan_adaptive_batch(|xs: &[f64]| problem.scan_values(xs), a, b, &cfg.scan)
         .map_err(SolveError::widen)?;
     let mut first_error = None;
-    let samples: Vec<(f64, Option<f64>)> = scan
+    let pts: Vec<resolve::Pt> = scan
         .samples
         .into_iter()
         .map(|(x, r)| match r {
-            Ok(v) => (x, Some(v).filter(|v| v.is_finite())),
+            Ok(v) => resolve::Pt {
+                x,
+                r: Some(v).filter(|v| v.is_finite()),
+                full: cfg.ladder.is_none(),
+                kind: 0,
+            },
             Err(e) => {
+                let kind = resolve::kind_of(&e);
                 first_error.get_or_insert(e);
-                (x, None)
+                resolve::Pt {
+                    x,
+                    r: None,
+                    full: cfg.ladder.is_none(),
+                    kind,
+                }
             }
         })
         .collect();
-    let value_at = |x: f64| {
-        samples
-            .iter()
-            .find(|(xi, r)| *xi == x && r.is_some())
-            .and_then(|s| s.1)
-    };
+    let mut res = resolve::Resolver::new(problem, cfg, pts, first_error);
+    res.refine_edges();
+    res.check_tails();
+    res.resolve_dips();
     let widen = cfg.grid_widen();
-    let mut accepted = Vec::new();
+    let mut found = Vec::new();
     let mut rejected = Vec::new();
-    for &(lo, hi) in &scan.brackets {
-        let found = root_in_bracket(problem, (lo, hi), (value_at(lo), value_at(hi)), widen, cfg);
-        match found.and_then(|f| accept(f).map_err(Rejection::Refused)) {
-            Ok(t) => accepted.push(t),
+    let mut queue: std::collections::VecDeque<resolve::Bracket> = res.brackets().into();
+    // Bounded: a bracket is refined once; a failed one rescans at most once (its region is
+    // then at full fidelity, and brackets there do not rescan), each rescan adding at most
+    // the brackets of its region.
+    while let Some(br) = queue.pop_front() {
+        if res.superseded(&br) {
+            continue;
+        }
+        let (lo, hi) = (br.lo.0, br.hi.0);
+        match root_in_bracket(problem, (lo, hi), (Some(br.lo.1), Some(br.hi.1)), widen, cfg) {
+            Ok(f) => found.push(f),
+            Err(r @ Rejection::NotRefined(_)) => {
+                if res.check_bracket(&br) {
+                    queue.retain(|q| !res.superseded(q));
+                    queue.extend(res.last_region_brackets());
+                    continue;
+                }
+                let parts = res.split(&br);
+                if parts.is_empty() {
+                    rejected.push(((lo, hi), r));
+                } else {
+                    queue.extend(parts);
+                }
+            }
             Err(r) => rejected.push(((lo, hi), r)),
         }
     }
+    let (found, merged) = resolve::merge(found, cfg.merge_rel_tol);
+    let mut accepted = Vec::new();
+    for f in found {
+        let bracket = f.bracket;
+        match accept(f) {
+            Ok(t) => accepted.push(t),
+            Err(e) => rejected.push((bracket, Rejection::Refused(e))),
+        }
+    }
+    rejected.sort_by(|p, q| p.0.0.total_cmp(&q.0.0));
+    let resolution = Resolution {
+        dips: res.dips,
+        rescanned: res.regions.clone(),
+        merged,
+        evaluations: res.evaluations,
+    };
+    let samples = res.pts.iter().map(|p| (p.x, p.r)).collect();
     Ok(Roots {
         accepted,
         rejected,
         samples,
-        first_error,
+        first_error: res.first_error,
+        resolution,
     })
 }
 
@@ -657,7 +795,9 @@ fn refine<P: Shooting>(
                     shot: None,
                 });
             }
-            Err(e @ SolveError::NoBracket { .. }) => {
+            // A candidate that does not bracket, or reaches past the evaluable domain (the
+            // wider ones may, next to its edge), gives way to the next.
+            Err(e @ (SolveError::NoBracket { .. } | SolveError::System(_))) => {
                 spent += 2;
                 last = Some(e);
             }

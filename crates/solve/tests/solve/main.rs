@@ -7,5 +7,6 @@ mod march;
 mod newton;
 mod ode;
 mod props;
+mod resolve;
 mod root;
 mod shooting;
