@@ -3,8 +3,8 @@
 use crate::CliError;
 use crate::app::{AppVisitor, Application, Report, with_application};
 use crate::report::Format;
-use crate::scene_io::{parse_scene, read_scene};
-use crate::sweep::{Axis, SweepSpec, run_sweep};
+use crate::scene_io::{parse_scene, read_scene, scene_values, sweepable_keys};
+use crate::sweep::{Axis, SweepSpec, ZeroConfig, ZeroRequest, run_sweep};
 use clap::{Parser, Subcommand};
 use std::io::Write as _;
 use std::path::PathBuf;
@@ -12,7 +12,7 @@ use std::path::PathBuf;
 /// Granular flows at vibrating surfaces from TOML scenes; a scene names its application
 /// (`application = "incline"`: steady flows on vibrating bumpy beds and inclines, Chapter 4).
 #[derive(Debug, Parser)]
-#[command(name = "granbc", version, about)]
+#[command(name = "granbc", version, about, after_help = help_text(HelpFor::Top))]
 pub struct Cli {
     /// What to do.
     #[command(subcommand)]
@@ -20,9 +20,13 @@ pub struct Cli {
 }
 
 /// The subcommands.
+// Parsed once per process: the size of the `sweep` variant costs nothing, and boxing its
+// fields would only obscure the clap definitions.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Solve a scene: every steady flow, its scalars and profiles.
+    #[command(after_help = help_text(HelpFor::Run))]
     Run {
         /// The scene file (TOML).
         scene: PathBuf,
@@ -38,6 +42,7 @@ pub enum Command {
         plot: bool,
     },
     /// Sweep one or two scene parameters and tabulate the scalars of every steady flow.
+    #[command(after_help = help_text(HelpFor::Sweep))]
     Sweep {
         /// The scene file (TOML).
         scene: PathBuf,
@@ -88,8 +93,32 @@ pub enum Command {
         /// Hide the progress bar.
         #[arg(long)]
         quiet: bool,
+        /// SCALAR[,SCALAR…]: locate where these scalar columns cross zero along --param
+        /// (repeatable or a comma list), per flow label, refined by Brent on the parameter;
+        /// a crossings table follows the sweep table (crossings.csv with --out, `crossings`
+        /// in the JSON).
+        #[arg(long, value_delimiter = ',')]
+        zero: Vec<String>,
+        /// Brent's tolerance on the parameter for --zero: final bracket half-width at most
+        /// TOL·max(1, |x|) [default: 1e-6; allowed 1e-15 to 0.1].
+        #[arg(long, requires = "zero")]
+        zero_tol: Option<f64>,
+        /// Bound on Brent's iterations (each one solve) per crossing [default: 100; allowed 1
+        /// to 1000].
+        #[arg(long, requires = "zero")]
+        zero_max_iterations: Option<usize>,
+        /// Also write SVG plots of scalars against --param (with --out): plot_SCALAR.svg, one
+        /// line per flow label (and per value of --param2).
+        #[arg(long)]
+        plot: bool,
+        /// SCALAR[,SCALAR…]: the scalars --plot draws [default: the first four scalar columns
+        /// that vary over the sweep].
+        #[arg(long, value_delimiter = ',', requires = "plot")]
+        plot_y: Vec<String>,
     },
-    /// Show the model terms a scene activates and the solver settings.
+    /// Show the model terms a scene activates, the units, every scene value (marked as set
+    /// in the file or a default) and the solver settings.
+    #[command(after_help = help_text(HelpFor::Describe))]
     Describe {
         /// The scene file (TOML).
         scene: PathBuf,
@@ -142,16 +171,36 @@ struct SweepVisit {
     out: Option<PathBuf>,
     format: Format,
     progress: bool,
+    zero: Option<ZeroRequest>,
+    /// `Some` with `--plot`: the columns asked for (empty: the default ones).
+    plot: Option<Vec<String>>,
 }
 
 impl AppVisitor for SweepVisit {
     type Output = Result<(), CliError>;
     fn visit<A: Application>(self) -> Result<(), CliError> {
         let doc = parse_scene::<A>(&self.text)?;
-        let table = run_sweep(&doc, &self.spec, self.progress)?;
+        // Refuse a bad request before the sweep's solves are spent.
+        if let Some(z) = &self.zero {
+            z.validate::<A>()?;
+        }
+        if self.plot.is_some() && self.out.is_none() {
+            return Err(CliError::Sweep("--plot needs --out DIR (plots are files)".into()));
+        }
+        let mut table = run_sweep(&doc, &self.spec, self.progress)?;
+        if let Some(z) = &self.zero {
+            table.locate_zeros(&doc, &self.spec, z)?;
+        }
         match self.out {
             Some(dir) => {
-                for f in table.write(&dir, self.format)? {
+                let columns = self.plot.map(|c| {
+                    if c.is_empty() {
+                        table.default_plot_columns()
+                    } else {
+                        c
+                    }
+                });
+                for f in table.write_with(&dir, self.format, columns.as_deref())? {
                     eprintln!("wrote {}", f.display());
                 }
             }
@@ -174,8 +223,106 @@ impl AppVisitor for DescribeVisit {
     type Output = Result<(), CliError>;
     fn visit<A: Application>(self) -> Result<(), CliError> {
         let doc = parse_scene::<A>(&self.text)?;
-        stdout(&A::describe(&doc.scene)?)
+        let mut text = A::describe(&doc.scene)?;
+        text.push_str("scene values ((scene): set in the file; (default): not in the file, the format's default applies; \"not set\": an optional key the solver or the application resolves, see the lines above):\n");
+        for v in scene_values(&doc)? {
+            let value = v.value.as_deref().unwrap_or("not set");
+            text.push_str(&format!("  {} = {value} {}\n", v.key, v.source.mark()));
+        }
+        stdout(&text)
     }
+}
+
+/// Which help text [`help_text`] is for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum HelpFor {
+    /// `granbc --help`.
+    Top,
+    /// `granbc run --help`.
+    Run,
+    /// `granbc sweep --help`.
+    Sweep,
+    /// `granbc describe --help`.
+    Describe,
+}
+
+/// The numeric keys of one application's scene ([`sweepable_keys`]).
+struct KeysVisit;
+
+impl AppVisitor for KeysVisit {
+    type Output = Result<Vec<String>, CliError>;
+    fn visit<A: Application>(self) -> Result<Vec<String>, CliError> {
+        sweepable_keys::<A>()
+    }
+}
+
+/// The heading of the sweepable-keys paragraph of the help texts (tests find the list by it).
+pub const SWEEPABLE_KEYS_HEADING: &str = "Sweepable keys";
+
+/// The text after the options of each help: an example, where the example scenes are, and
+/// the sweepable keys of every application, generated from its scene format (so the list
+/// cannot drift from what `sweep` accepts).
+pub fn help_text(which: HelpFor) -> String {
+    let examples = match which {
+        HelpFor::Top => vec![
+            "granbc run examples/fig4_09_three_flows.toml",
+            "granbc sweep examples/fig4_16_phase_180.toml --param flow.phi_deg --from 0 --to 10 --steps 21 --zero u_top,m_dot,u_bottom",
+            "granbc describe examples/fig4_02_bed_holdup.toml",
+        ],
+        HelpFor::Run => vec![
+            "granbc run examples/fig4_09_three_flows.toml",
+            "granbc run examples/fig4_09_three_flows.toml --out out/fig4_09 --format json --plot",
+        ],
+        HelpFor::Sweep => vec![
+            "granbc sweep examples/fig4_16_phase_180.toml --param flow.phi_deg --from 0 --to 10 --steps 21 --zero u_top,m_dot,u_bottom",
+            "granbc sweep examples/fig4_16_phase_180.toml --param flow.phi_deg --from 0 --to 10 --steps 41 --out out/fig4_16 --plot --plot-y m_dot,u_top,u_bottom",
+            "granbc sweep examples/fig4_03_bed_normal_fraction.toml --param vibration.vn2 --from 0 --to 3 --steps 13 --complement vibration.vt2=3",
+        ],
+        HelpFor::Describe => vec!["granbc describe examples/fig4_16_phase_180.toml"],
+    };
+    let mut s = String::from("Examples:\n");
+    for e in examples {
+        s.push_str(&format!("  {e}\n"));
+    }
+    s.push_str(
+        "\nExample scenes (one per figure family of Chapter 4, each with the command of its figure in its header comment) are in the folder examples/ of the repository, relative to the checkout.\n",
+    );
+    for name in crate::app::APPLICATIONS {
+        s.push_str(&format!(
+            "\n{SWEEPABLE_KEYS_HEADING} of `{name}` scenes (--param, --param2; `vibration.KEY` is short for the vibration form the scene uses):\n"
+        ));
+        match with_application(name, KeysVisit).and_then(|keys| keys) {
+            Ok(keys) => s.push_str(&wrap(&keys, 96)),
+            Err(e) => s.push_str(&format!("  (the list could not be generated: {e})\n")),
+        }
+    }
+    s
+}
+
+/// `items` joined by ", " in lines of at most `width` characters (an item longer than that
+/// on its own line), each indented by two spaces.
+fn wrap(items: &[String], width: usize) -> String {
+    let mut out = String::new();
+    let mut line = String::new();
+    for (i, item) in items.iter().enumerate() {
+        let piece = if i + 1 < items.len() {
+            format!("{item},")
+        } else {
+            item.clone()
+        };
+        if !line.is_empty() && line.len() + 1 + piece.len() > width {
+            out.push_str(&format!("  {line}\n"));
+            line.clear();
+        }
+        if !line.is_empty() {
+            line.push(' ');
+        }
+        line.push_str(&piece);
+    }
+    if !line.is_empty() {
+        out.push_str(&format!("  {line}\n"));
+    }
+    out
 }
 
 impl Cli {
@@ -230,8 +377,24 @@ pub fn execute(cli: Cli) -> Result<(), CliError> {
             out,
             format,
             quiet,
+            zero,
+            zero_tol,
+            zero_max_iterations,
+            plot,
+            plot_y,
         } => {
             let (text, name) = read_scene(&scene)?;
+            let zero = (!zero.is_empty()).then(|| {
+                let d = ZeroConfig::default();
+                ZeroRequest {
+                    scalars: zero.iter().map(|z| z.trim().to_string()).collect(),
+                    config: ZeroConfig {
+                        x_tol: zero_tol.unwrap_or(d.x_tol),
+                        max_iterations: zero_max_iterations.unwrap_or(d.max_iterations),
+                    },
+                }
+            });
+            let plot = plot.then(|| plot_y.iter().map(|c| c.trim().to_string()).collect());
             let mut axes = vec![Axis {
                 key: param,
                 from,
@@ -274,6 +437,8 @@ pub fn execute(cli: Cli) -> Result<(), CliError> {
                     out,
                     format,
                     progress: !quiet,
+                    zero,
+                    plot,
                 },
             )?
         }

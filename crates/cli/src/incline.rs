@@ -284,6 +284,23 @@ pub fn report(scene: &Scene, flows: &SteadyFlows) -> Result<RunReport, CliError>
     })
 }
 
+/// The units of every quantity of a Chapter 4 scene and result, as `describe` states them:
+/// the nondimensionalization of §4.1 with the characteristic velocity a = √(σg) of an
+/// unconfined flow compressed by gravity (σ the flow-particle diameter, g gravity, ρ_p the
+/// particles' mass density): Y ≡ x₂/σ, u ≡ u₁/a, w² ≡ T/a², α = V/a (3.39), and the
+/// integrals m_t = ∫ν dY (4.23) and ṁ = ∫νu dY (4.24).
+pub const UNITS: &str = "\
+units (section 4.1, characteristic velocity a = sqrt(g sigma); sigma the flow-particle diameter, g gravity, rho_p the particles' mass density):
+  lengths in sigma: Y, beta, depth, profile.y_max, solver.ode.step, solver.ode.max_depth
+  velocities in sqrt(g sigma): u (u_top, u_bottom, u_mean, slip) and w (w_top, w_base, w_mean, w_mass_mean; w^2 = T/(g sigma) is the granular temperature), flow.w_top
+  time in sqrt(sigma/g) (no time enters a steady flow; for comparison with Chapters 6 and 7)
+  hold-up m_t = integral of nu dY (eq. (4.23)): mass per unit base area in units of rho_p sigma
+  mass flow rate m_dot = integral of nu u dY (eq. (4.24)): mass per unit time and unit width in units of rho_p sigma sqrt(g sigma)
+  vibration: alpha = V/sqrt(g sigma) (eq. (3.39)); vt2, vn2, vtau2 are fractions of V^2 (sum 3, eq. (3.40)); b12, b13, b23 = B_ij/V^2; B/(sigma g) as printed
+  angles: flow.phi_deg and zeta_deg in degrees, base.theta in radians; e, e_w, nu, nu_m dimensionless
+  base.d, base.s, base.sigma and the harmonic amplitudes, omega, sigma, g: any consistent units (only their ratios and alpha enter)
+";
+
 /// The scalar names in CSV column order (the fields of [`Scalars`]).
 pub const SCALAR_COLUMNS: [&str; 14] = [
     "m_t",
@@ -494,7 +511,9 @@ impl Application for Incline {
     }
 
     fn describe(scene: &Scene) -> Result<String, InclineError> {
-        scene.describe()
+        let mut text = scene.describe()?;
+        text.push_str(UNITS);
+        Ok(text)
     }
 
     fn settings(scene: &Scene) -> Result<Settings, InclineError> {

@@ -264,3 +264,486 @@ pub fn scene_from_table<A: Application>(table: &toml::Table) -> Result<A::Scene,
     A::validate(&scene)?;
     Ok(scene)
 }
+
+/// What a scene key holds, as the scene type's serde schema declares it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum KeyKind {
+    /// A floating-point number.
+    Float,
+    /// An integer.
+    Integer,
+    /// `true` or `false`.
+    Bool,
+    /// A string.
+    Text,
+    /// One of the named strings (a unit-variant enum such as `solver.preset`).
+    Choice(Vec<&'static str>),
+    /// A list or map (not a single value).
+    Compound,
+}
+
+impl KeyKind {
+    /// Numbers can be swept ([`set_key`] writes numbers).
+    pub fn is_number(&self) -> bool {
+        matches!(self, KeyKind::Float | KeyKind::Integer)
+    }
+}
+
+/// One leaf key of a scene schema.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct SchemaKey {
+    /// The full dotted key, e.g. `vibration.statistical.alpha`.
+    pub key: String,
+    /// What it holds.
+    pub kind: KeyKind,
+    /// An `Option` in the scene type: absent means "not set" (a preset or the application
+    /// decides), not a default value.
+    pub optional: bool,
+}
+
+/// Bound on the tracing passes of [`schema`]: each pass but the last explores at least one
+/// enum variant not seen before, so a schema with fewer than this many variants in all is
+/// traced completely.
+const MAX_SCHEMA_PASSES: usize = 256;
+
+/// Every leaf key of the scene type `S`, in declaration order, generated from its serde
+/// `Deserialize` implementation (so the list cannot drift from the format): the fields of each
+/// struct, and of each variant of an externally tagged enum (`vibration.statistical.*`,
+/// `vibration.harmonic.*`). `Option` fields are marked [`SchemaKey::optional`].
+///
+/// # Errors
+/// [`CliError::BadValue`] (key `.`) when the type cannot be traced (a self-describing
+/// `deserialize_any`, e.g. an untagged enum, gives no schema).
+pub fn schema<S: DeserializeOwned>() -> Result<Vec<SchemaKey>, CliError> {
+    let state = trace::State::default();
+    for _ in 0..MAX_SCHEMA_PASSES {
+        state.begin_pass();
+        S::deserialize(trace::Tracer::root(&state)).map_err(|e| CliError::BadValue {
+            key: ".".into(),
+            message: format!("the scene schema cannot be listed: {e}"),
+            line: None,
+        })?;
+        if !state.explored_new() {
+            break;
+        }
+    }
+    Ok(state.into_keys())
+}
+
+/// The numeric keys of application `A`'s scene ([`schema`]): what `sweep --param` accepts.
+///
+/// # Errors
+/// As [`schema`].
+pub fn sweepable_keys<A: Application>() -> Result<Vec<String>, CliError> {
+    Ok(schema::<A::Scene>()?
+        .into_iter()
+        .filter(|k| k.kind.is_number())
+        .map(|k| k.key)
+        .collect())
+}
+
+/// The value at a dotted key of a document, if set.
+pub fn lookup<'t>(table: &'t toml::Table, key: &str) -> Option<&'t toml::Value> {
+    let mut parts = key.split('.');
+    let mut v = table.get(parts.next()?)?;
+    for p in parts {
+        v = v.as_table()?.get(p)?;
+    }
+    Some(v)
+}
+
+/// Where a value printed by `describe` came from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Source {
+    /// The key is in the scene file.
+    Scene,
+    /// The key is absent: the scene type's default applies.
+    Default,
+}
+
+impl Source {
+    /// `(scene)` or `(default)`.
+    pub fn mark(self) -> &'static str {
+        match self {
+            Source::Scene => "(scene)",
+            Source::Default => "(default)",
+        }
+    }
+}
+
+/// One key of a parsed scene, as `describe` lists it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneValue {
+    /// The dotted key.
+    pub key: String,
+    /// The value the scene resolved to (TOML text); `None` for an optional key not set.
+    pub value: Option<String>,
+    /// Whether the file gave it.
+    pub source: Source,
+}
+
+/// Every key of the parsed scene's schema ([`schema`]) whose table the scene uses (the
+/// vibration form the scene does not use is left out), with the value the scene resolved to
+/// and whether the file set it ([`Source::Scene`]: the key is in the file's table) or a default
+/// applied ([`Source::Default`]).
+///
+/// # Errors
+/// As [`schema`]; [`CliError::BadValue`] if the scene cannot be written back as TOML.
+pub fn scene_values<A: Application>(doc: &SceneDoc<A>) -> Result<Vec<SceneValue>, CliError> {
+    let resolved = toml::Table::try_from(&doc.scene).map_err(|e| CliError::BadValue {
+        key: ".".into(),
+        message: format!("the scene cannot be written back: {e}"),
+        line: None,
+    })?;
+    let mut out = Vec::new();
+    for k in schema::<A::Scene>()? {
+        let parent_used = match k.key.rsplit_once('.') {
+            None => true,
+            Some((parent, _)) => lookup(&resolved, parent).is_some_and(toml::Value::is_table),
+        };
+        if !parent_used {
+            continue;
+        }
+        let source = if lookup(&doc.table, &k.key).is_some() {
+            Source::Scene
+        } else {
+            Source::Default
+        };
+        out.push(SceneValue {
+            value: lookup(&resolved, &k.key).map(ToString::to_string),
+            key: k.key,
+            source,
+        });
+    }
+    Ok(out)
+}
+
+/// A serde `Deserializer` that records the keys a type asks for instead of reading data.
+mod trace {
+    use super::{KeyKind, SchemaKey};
+    use serde::de::{self, DeserializeSeed, IntoDeserializer, Visitor};
+    use std::cell::RefCell;
+    use std::collections::BTreeMap;
+
+    #[derive(Debug)]
+    pub(super) struct Error(String);
+
+    impl std::fmt::Display for Error {
+        fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            f.write_str(&self.0)
+        }
+    }
+
+    impl std::error::Error for Error {}
+
+    impl de::Error for Error {
+        fn custom<T: std::fmt::Display>(msg: T) -> Self {
+            Error(msg.to_string())
+        }
+    }
+
+    /// What the passes have seen: the keys in first-seen order, and per enum path the
+    /// variants explored.
+    #[derive(Default)]
+    pub(super) struct State {
+        keys: RefCell<Vec<SchemaKey>>,
+        variants: RefCell<BTreeMap<String, Vec<bool>>>,
+        new_variant: RefCell<bool>,
+    }
+
+    impl State {
+        pub(super) fn begin_pass(&self) {
+            *self.new_variant.borrow_mut() = false;
+        }
+
+        pub(super) fn explored_new(&self) -> bool {
+            *self.new_variant.borrow()
+        }
+
+        pub(super) fn into_keys(self) -> Vec<SchemaKey> {
+            self.keys.into_inner()
+        }
+
+        fn record(&self, key: &str, kind: KeyKind, optional: bool) {
+            let mut keys = self.keys.borrow_mut();
+            match keys.iter_mut().find(|k| k.key == key) {
+                Some(k) => k.optional |= optional,
+                None => keys.push(SchemaKey {
+                    key: key.to_string(),
+                    kind,
+                    optional,
+                }),
+            }
+        }
+
+        /// The variant to take at an enum: the first not explored yet (else the first).
+        fn choose(&self, path: &str, count: usize) -> usize {
+            let mut map = self.variants.borrow_mut();
+            let seen = map.entry(path.to_string()).or_insert_with(|| vec![false; count]);
+            match seen.iter().position(|s| !s) {
+                Some(i) => {
+                    seen[i] = true;
+                    *self.new_variant.borrow_mut() = true;
+                    i
+                }
+                None => 0,
+            }
+        }
+    }
+
+    #[derive(Clone, Copy)]
+    pub(super) struct Tracer<'a> {
+        state: &'a State,
+        path: &'a str,
+        optional: bool,
+    }
+
+    impl<'a> Tracer<'a> {
+        pub(super) fn root(state: &'a State) -> Self {
+            Tracer {
+                state,
+                path: "",
+                optional: false,
+            }
+        }
+
+        fn leaf(&self, kind: KeyKind) {
+            if !self.path.is_empty() {
+                self.state.record(self.path, kind, self.optional);
+            }
+        }
+
+        fn child(&self, name: &str) -> String {
+            if self.path.is_empty() {
+                name.to_string()
+            } else {
+                format!("{}.{name}", self.path)
+            }
+        }
+    }
+
+    macro_rules! leaf {
+        ($($method:ident => $kind:expr, $visit:ident($value:expr);)*) => {
+            $(fn $method<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, Error> {
+                self.leaf($kind);
+                visitor.$visit($value)
+            })*
+        };
+    }
+
+    impl<'de> de::Deserializer<'de> for Tracer<'_> {
+        type Error = Error;
+
+        fn deserialize_any<V: Visitor<'de>>(self, _visitor: V) -> Result<V::Value, Error> {
+            Err(Error(format!("`{}` has no fixed type", self.path)))
+        }
+
+        leaf! {
+            deserialize_bool => KeyKind::Bool, visit_bool(false);
+            deserialize_i8 => KeyKind::Integer, visit_i8(1);
+            deserialize_i16 => KeyKind::Integer, visit_i16(1);
+            deserialize_i32 => KeyKind::Integer, visit_i32(1);
+            deserialize_i64 => KeyKind::Integer, visit_i64(1);
+            deserialize_u8 => KeyKind::Integer, visit_u8(1);
+            deserialize_u16 => KeyKind::Integer, visit_u16(1);
+            deserialize_u32 => KeyKind::Integer, visit_u32(1);
+            deserialize_u64 => KeyKind::Integer, visit_u64(1);
+            deserialize_f32 => KeyKind::Float, visit_f32(1.0);
+            deserialize_f64 => KeyKind::Float, visit_f64(1.0);
+            deserialize_char => KeyKind::Text, visit_char('a');
+            deserialize_str => KeyKind::Text, visit_str("");
+            deserialize_string => KeyKind::Text, visit_str("");
+            deserialize_bytes => KeyKind::Compound, visit_bytes(&[]);
+            deserialize_byte_buf => KeyKind::Compound, visit_bytes(&[]);
+        }
+
+        fn deserialize_option<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, Error> {
+            visitor.visit_some(Tracer {
+                optional: true,
+                ..self
+            })
+        }
+
+        fn deserialize_unit<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, Error> {
+            visitor.visit_unit()
+        }
+
+        fn deserialize_unit_struct<V: Visitor<'de>>(
+            self,
+            _name: &'static str,
+            visitor: V,
+        ) -> Result<V::Value, Error> {
+            visitor.visit_unit()
+        }
+
+        fn deserialize_newtype_struct<V: Visitor<'de>>(
+            self,
+            _name: &'static str,
+            visitor: V,
+        ) -> Result<V::Value, Error> {
+            visitor.visit_newtype_struct(self)
+        }
+
+        fn deserialize_seq<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, Error> {
+            self.leaf(KeyKind::Compound);
+            visitor.visit_seq(de::value::SeqDeserializer::new(std::iter::empty::<f64>()))
+        }
+
+        fn deserialize_tuple<V: Visitor<'de>>(self, len: usize, visitor: V) -> Result<V::Value, Error> {
+            // A fixed-length list (e.g. `[f64; 2]`): one value, not a table of keys.
+            self.leaf(KeyKind::Compound);
+            visitor.visit_seq(de::value::SeqDeserializer::new(std::iter::repeat_n(1.0_f64, len)))
+        }
+
+        fn deserialize_tuple_struct<V: Visitor<'de>>(
+            self,
+            _name: &'static str,
+            len: usize,
+            visitor: V,
+        ) -> Result<V::Value, Error> {
+            self.deserialize_tuple(len, visitor)
+        }
+
+        fn deserialize_map<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, Error> {
+            self.leaf(KeyKind::Compound);
+            visitor.visit_map(de::value::MapDeserializer::new(
+                std::iter::empty::<(String, f64)>(),
+            ))
+        }
+
+        fn deserialize_struct<V: Visitor<'de>>(
+            self,
+            _name: &'static str,
+            fields: &'static [&'static str],
+            visitor: V,
+        ) -> Result<V::Value, Error> {
+            visitor.visit_map(Fields {
+                tracer: self,
+                fields,
+                next: 0,
+            })
+        }
+
+        fn deserialize_enum<V: Visitor<'de>>(
+            self,
+            _name: &'static str,
+            variants: &'static [&'static str],
+            visitor: V,
+        ) -> Result<V::Value, Error> {
+            let Some(&variant) = variants.get(self.state.choose(self.path, variants.len())) else {
+                return Err(Error(format!("`{}` is an enum without variants", self.path)));
+            };
+            visitor.visit_enum(Variant {
+                tracer: self,
+                variants,
+                variant,
+            })
+        }
+
+        fn deserialize_identifier<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, Error> {
+            visitor.visit_str("")
+        }
+
+        fn deserialize_ignored_any<V: Visitor<'de>>(self, visitor: V) -> Result<V::Value, Error> {
+            visitor.visit_unit()
+        }
+    }
+
+    /// The fields of a struct, each traced at `path.field`.
+    struct Fields<'a> {
+        tracer: Tracer<'a>,
+        fields: &'static [&'static str],
+        next: usize,
+    }
+
+    impl<'de> de::MapAccess<'de> for Fields<'_> {
+        type Error = Error;
+
+        fn next_key_seed<K: DeserializeSeed<'de>>(&mut self, seed: K) -> Result<Option<K::Value>, Error> {
+            match self.fields.get(self.next) {
+                None => Ok(None),
+                Some(&f) => seed
+                    .deserialize(IntoDeserializer::<Error>::into_deserializer(f))
+                    .map(Some),
+            }
+        }
+
+        fn next_value_seed<V: DeserializeSeed<'de>>(&mut self, seed: V) -> Result<V::Value, Error> {
+            let field = self.fields.get(self.next).copied().unwrap_or_default();
+            self.next += 1;
+            let path = self.tracer.child(field);
+            seed.deserialize(Tracer {
+                state: self.tracer.state,
+                path: &path,
+                optional: false,
+            })
+        }
+    }
+
+    /// The chosen variant of an enum: its content traced at `path.variant` (the externally
+    /// tagged form of the scene format, `[vibration.statistical]`); a unit variant makes the
+    /// enum a string choice.
+    struct Variant<'a> {
+        tracer: Tracer<'a>,
+        variants: &'static [&'static str],
+        variant: &'static str,
+    }
+
+    impl<'de, 'a> de::EnumAccess<'de> for Variant<'a> {
+        type Error = Error;
+        type Variant = Variant<'a>;
+
+        fn variant_seed<S: DeserializeSeed<'de>>(self, seed: S) -> Result<(S::Value, Self), Error> {
+            let v = seed.deserialize(IntoDeserializer::<Error>::into_deserializer(self.variant))?;
+            Ok((v, self))
+        }
+    }
+
+    impl<'de> de::VariantAccess<'de> for Variant<'_> {
+        type Error = Error;
+
+        fn unit_variant(self) -> Result<(), Error> {
+            self.tracer.leaf(KeyKind::Choice(self.variants.to_vec()));
+            Ok(())
+        }
+
+        fn newtype_variant_seed<S: DeserializeSeed<'de>>(self, seed: S) -> Result<S::Value, Error> {
+            let path = self.tracer.child(self.variant);
+            seed.deserialize(Tracer {
+                state: self.tracer.state,
+                path: &path,
+                optional: false,
+            })
+        }
+
+        fn tuple_variant<V: Visitor<'de>>(self, len: usize, visitor: V) -> Result<V::Value, Error> {
+            let path = self.tracer.child(self.variant);
+            de::Deserializer::deserialize_tuple(
+                Tracer {
+                    state: self.tracer.state,
+                    path: &path,
+                    optional: false,
+                },
+                len,
+                visitor,
+            )
+        }
+
+        fn struct_variant<V: Visitor<'de>>(
+            self,
+            fields: &'static [&'static str],
+            visitor: V,
+        ) -> Result<V::Value, Error> {
+            let path = self.tracer.child(self.variant);
+            visitor.visit_map(Fields {
+                tracer: Tracer {
+                    state: self.tracer.state,
+                    path: &path,
+                    optional: false,
+                },
+                fields,
+                next: 0,
+            })
+        }
+    }
+}
