@@ -4,10 +4,16 @@
 mod application;
 mod binary;
 mod catalogue;
+mod describe;
 mod errors;
 mod examples;
 mod formats;
+mod help;
+mod plots;
 mod sweep;
+mod sweep_outputs;
+mod toy;
+mod zeros;
 
 use std::path::PathBuf;
 
