@@ -171,3 +171,15 @@ fn every_listed_key_is_accepted_by_sweep() {
         assert!(accepted(&docs, bad).is_err(), "{bad} accepted");
     }
 }
+
+/// The defaults the `--zero-tol` and `--zero-max-iterations` help states are those used.
+#[test]
+fn the_zero_defaults_in_the_help_are_the_settings_used() {
+    let help = help_of(Some("sweep"));
+    let d = granbc_cli::sweep::ZeroConfig::default();
+    assert!(help.contains(&format!("[default: {:e};", d.x_tol)), "{help}");
+    assert!(
+        help.contains(&format!("[default: {};", d.max_iterations)),
+        "{help}"
+    );
+}
