@@ -145,6 +145,9 @@ pub struct SweepTable<A: Application> {
     pub settings: A::Settings,
     /// Points in grid order.
     pub points: Vec<SweepPoint<A::Scalars>>,
+    /// The grid's shape: (values of the first axis, values of the second axis, 1 without
+    /// one); point `i·shape.1 + j` has the first axis's `i`-th and the second's `j`-th value.
+    pub shape: (usize, usize),
     /// The zero crossings, once located ([`SweepTable::locate_zeros`]).
     pub crossings: Option<Crossings>,
 }
@@ -262,6 +265,10 @@ pub fn run_sweep<A: Application>(
         scene: doc.scene.clone(),
         settings,
         points: results,
+        shape: (
+            grids.first().map_or(0, Vec::len),
+            grids.get(1).map_or(1, Vec::len),
+        ),
         crossings: None,
     })
 }
@@ -446,18 +453,9 @@ impl<A: Application> SweepTable<A> {
         report::write_files(dir, "sweep", &files)
     }
 
-    /// The number of values of the second axis (1 for a one-parameter sweep): points `i·n2 + j`
-    /// share the first parameter's `i`-th value.
+    /// The number of values of the second axis (1 for a one-parameter sweep).
     fn second_count(&self) -> usize {
-        let n2 = match self.points.first() {
-            Some(first) if first.params.len() == 2 => self
-                .points
-                .iter()
-                .take_while(|p| p.params[0] == first.params[0])
-                .count(),
-            _ => 1,
-        };
-        n2.max(1)
+        self.shape.1.max(1)
     }
 
     /// The default columns of `--plot`: the first four scalar columns whose values are not

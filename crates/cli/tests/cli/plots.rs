@@ -54,3 +54,20 @@ fn one_line_per_label_and_second_parameter_value() {
     assert!(!dir.join("plot_s.svg").exists());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The grid's shape comes from the axes, not from the values: a first axis with equal values
+/// (`--from 0.5 --to 0.5 --steps 3`) still gives one line per second-parameter value.
+#[test]
+fn a_first_axis_with_repeated_values_keeps_the_grid_shape() {
+    let doc = parse_scene::<Toy>(toy_text()).unwrap();
+    let sp = SweepSpec {
+        axes: vec![axis("p.x", 0.5, 0.5, 3), axis("p.y", 0.0, 0.1, 2)],
+        complement: None,
+        same: Vec::new(),
+    };
+    let table = run_sweep(&doc, &sp, false).unwrap();
+    assert_eq!(table.shape, (3, 2));
+    let plots = table.plots(&["s".into()]).unwrap();
+    assert_eq!(plots[0].1.matches("<polyline").count(), 2);
+    assert!(plots[0].1.contains("#1, y = 0.1"));
+}
