@@ -259,6 +259,10 @@ pub struct ShootingConfig {
     /// Most evaluations of the search of one dip of |r| for a pair of close roots (0: dips
     /// are not searched). ≤ 1000.
     pub dip_evaluations: usize,
+    /// A dip is searched when its bottom lies below the chord of its neighbours by more than
+    /// this fraction of its |r| (the scan's noise on a flat residual makes shallow dips of a
+    /// few per cent). ≥ 0.
+    pub dip_depth: f64,
     /// A scan-fidelity value is trusted when |r_scan| exceeds this many times its measured
     /// error |r_full − r_scan|; elsewhere the region is rescanned at full fidelity. ≥ 1.
     pub trust_factor: f64,
@@ -275,7 +279,7 @@ impl ShootingConfig {
     /// coarse stage to 10 scan rtol from a first offset of 1 %, candidates accepted at 10 full
     /// rtol, 8 evaluations per paired stage, poles at 1e-3 of the end residuals, an outward
     /// search by factors 1.05, 1.05², … for at most 80 evaluations; each edge of the evaluable
-    /// domain bisected 6 times; dips searched with at
+    /// domain bisected 4 times; dips 10 % below the chord of their neighbours searched with at
     /// most 20 evaluations, scan values trusted above 10 times their measured error, run
     /// ends checked below 1 % of the largest |r|, roots merged within 1e-8·|x|.
     pub fn new(range: (f64, f64), scan: ScanConfig, root: RootConfig, ladder: Option<Ladder>) -> Self {
@@ -291,8 +295,9 @@ impl ShootingConfig {
             pole_fraction: 1e-3,
             near_ratio: 1.05,
             near_evaluations: 80,
-            edge_evaluations: 6,
+            edge_evaluations: 4,
             dip_evaluations: 20,
+            dip_depth: 0.1,
             trust_factor: 10.0,
             tail_fraction: 1e-2,
             merge_rel_tol: 1e-8,
@@ -366,6 +371,12 @@ impl ShootingConfig {
             "dip_evaluations",
             self.dip_evaluations as f64,
             "<= 1000",
+        )?;
+        check(
+            self.dip_depth.is_finite() && self.dip_depth >= 0.0,
+            "dip_depth",
+            self.dip_depth,
+            "finite, >= 0",
         )?;
         check(
             self.trust_factor.is_finite() && self.trust_factor >= 1.0,

@@ -153,13 +153,24 @@ impl<'a, P: Shooting> Resolver<'a, P> {
     }
 
     /// Indices of the dips: evaluable samples whose evaluable neighbours have the same sign
-    /// and larger |r| (strictly on the left, so that a flat pair counts once).
+    /// and larger |r| (strictly on the left, so that a flat pair counts once), and that lie
+    /// below the chord of their neighbours (in ln x on a log scan) by more than `dip_depth`
+    /// of their own |r|: a residual that reaches zero between the samples bends by all of
+    /// its value, while the scan's noise on a flat residual makes shallow dips of a few
+    /// per cent.
     fn dips(&self) -> Vec<usize> {
         let p = &self.pts;
+        let t = |x: f64| if self.cfg.scan.log && x > 0.0 { x.ln() } else { x };
         (1..p.len().saturating_sub(1))
             .filter(|&k| match (p[k - 1].r, p[k].r, p[k + 1].r) {
                 (Some(l), Some(c), Some(r)) => {
-                    c != 0.0 && !opposite(l, c) && !opposite(c, r) && c.abs() < l.abs() && c.abs() <= r.abs()
+                    if c == 0.0 || opposite(l, c) || opposite(c, r) || c.abs() >= l.abs() || c.abs() > r.abs()
+                    {
+                        return false;
+                    }
+                    let (tl, tc, tr) = (t(p[k - 1].x), t(p[k].x), t(p[k + 1].x));
+                    let chord = l.abs() + (r.abs() - l.abs()) * (tc - tl) / (tr - tl);
+                    chord - c.abs() > self.cfg.dip_depth * c.abs()
                 }
                 _ => false,
             })
