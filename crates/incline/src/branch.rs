@@ -867,3 +867,361 @@ pub fn existence_edge(
         )),
     }
 }
+
+/// A point of the branch of steady flows at a fixed hold-up in (w_top, φ).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HoldupPhiPoint {
+    /// Free-surface temperature.
+    pub w_top: f64,
+    /// Inclination (degrees).
+    pub phi_deg: f64,
+    /// The shooting residual H − w'_(4.22)/w there (zero to the corrector tolerance).
+    pub residual: f64,
+}
+
+/// A fold of the branch at a fixed hold-up in (w_top, φ): an end of the steady range in φ,
+/// where two flows of the same hold-up merge.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HoldupPhiFold {
+    /// Free-surface temperature at the fold.
+    pub w_top: f64,
+    /// Inclination at the fold (degrees).
+    pub phi_deg: f64,
+    /// Minimum or maximum of φ along the branch.
+    pub kind: FoldKind,
+}
+
+/// Settings of [`trace_holdup_phi_branch`] and [`holdup_phi_edge`]. The continuation runs in
+/// x = ln w_top, p = φ (degrees) at a fixed hold-up m_t.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HoldupPhiBranchConfig {
+    /// Steps, corrector, point budget and the direction of travel in φ (its box is set from
+    /// the fields below).
+    pub continuation: ContinuationConfig,
+    /// Box in w_top, 0 < lo < hi < ∞.
+    pub w_range: (f64, f64),
+    /// Box in φ (degrees), inside [0, 45].
+    pub phi_range_deg: (f64, f64),
+    /// Points per chunk of [`holdup_phi_edge`] (which stops after the first fold), ≥ 2.
+    pub chunk_points: usize,
+    /// Folds whose excursion in φ to the neighbouring fold or branch end is at most
+    /// `fold_tol·max(1, φ)` are dropped as integration noise ([`HoldupBranchConfig::fold_tol`]),
+    /// ≥ 0.
+    pub fold_tol: f64,
+}
+
+impl HoldupPhiBranchConfig {
+    /// The model's w_top scan range (as [`Model::solve`] scans, so that the branch and the
+    /// solve see the same flows), φ in [0.01°, 45°], chunks of 4 points, fold_tol 1e-5 and the
+    /// continuation settings of [`HoldupBranchConfig::for_model`] with a first step of 0.2
+    /// (the corrector halves it where needed), toward larger φ.
+    pub fn for_model(model: &Model) -> Self {
+        HoldupPhiBranchConfig {
+            continuation: Self::default_continuation(),
+            w_range: model.solver_record().w_range,
+            phi_range_deg: (0.01, crate::scene::MAX_PHI_DEG),
+            chunk_points: 4,
+            fold_tol: 1e-5,
+        }
+    }
+
+    /// `OutOfRange` naming the first bad setting.
+    ///
+    /// # Errors
+    /// [`BranchError::OutOfRange`].
+    pub fn validate(&self) -> Result<(), BranchError> {
+        let (a, b) = self.w_range;
+        if !(a.is_finite() && b.is_finite() && a > 0.0 && a < b) {
+            return Err(BranchError::OutOfRange {
+                name: "w_range",
+                value: a,
+                range: "0 < lo < hi < inf",
+            });
+        }
+        let (c, d) = self.phi_range_deg;
+        if !(c >= 0.0 && d <= crate::scene::MAX_PHI_DEG && c < d) {
+            return Err(BranchError::OutOfRange {
+                name: "phi_range_deg",
+                value: c,
+                range: "0 <= lo < hi <= 45",
+            });
+        }
+        if self.chunk_points < 2 {
+            return Err(BranchError::OutOfRange {
+                name: "chunk_points",
+                value: self.chunk_points as f64,
+                range: ">= 2",
+            });
+        }
+        if !(self.fold_tol.is_finite() && self.fold_tol >= 0.0) {
+            return Err(BranchError::OutOfRange {
+                name: "fold_tol",
+                value: self.fold_tol,
+                range: "finite, >= 0",
+            });
+        }
+        self.continuation.validate()?;
+        Ok(())
+    }
+
+    /// The continuation settings of [`HoldupPhiBranchConfig::for_model`].
+    pub fn default_continuation() -> ContinuationConfig {
+        ContinuationConfig {
+            ds: 0.2,
+            direction: 1.0,
+            ..branch_continuation()
+        }
+    }
+
+    /// The continuation settings with the box of these settings.
+    fn boxed(&self) -> ContinuationConfig {
+        let mut c = self.continuation;
+        c.x_range = (self.w_range.0.ln(), self.w_range.1.ln());
+        c.p_range = self.phi_range_deg;
+        c
+    }
+}
+
+/// The branch of steady flows at a fixed hold-up in (w_top, φ).
+#[derive(Debug, Clone, PartialEq)]
+pub struct HoldupPhiBranch {
+    /// The hold-up.
+    pub m_t: f64,
+    /// The points in order of travel in the configured direction.
+    pub points: Vec<HoldupPhiPoint>,
+    /// The folds, in the same order (noise folds dropped: [`HoldupPhiBranchConfig::fold_tol`]).
+    pub folds: Vec<HoldupPhiFold>,
+    /// How the branch ended before its first point and after its last.
+    pub ends: [BranchEnd; 2],
+    /// Evaluations of the residual (shots).
+    pub evaluations: usize,
+    /// The settings used.
+    pub config: HoldupPhiBranchConfig,
+}
+
+/// One side of the branch at a fixed hold-up followed from a flow to its first fold
+/// ([`holdup_phi_edge`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct HoldupPhiEdge {
+    /// The first fold, if the branch reached one.
+    pub fold: Option<HoldupPhiFold>,
+    /// The points in order of travel (the corrected start first).
+    pub points: Vec<HoldupPhiPoint>,
+    /// How the branch ended ([`BranchEnd::FoldReached`] with a fold).
+    pub end: BranchEnd,
+    /// Evaluations of the residual (shots).
+    pub evaluations: usize,
+}
+
+const HOLDUP_PHI_NAMES: (&str, &str) = ("w_top", "phi_deg");
+
+/// The shooting residual at a fixed hold-up in the continuation coordinates (ln w_top, φ), on
+/// one model updated to each φ (`Model::with_phi`, a cheap update).
+fn holdup_phi_residual(model: &Model, m_t: f64) -> impl FnMut(f64, f64) -> Result<f64, InclineError> + '_ {
+    move |x, phi| {
+        model
+            .with_phi(phi)?
+            .residual_for_holdup(x.exp(), m_t)
+            .map(|(_, b)| b.residual)
+    }
+}
+
+fn check_holdup_phi_start(m_t: f64, start: (f64, f64)) -> Result<(), BranchError> {
+    if !(m_t.is_finite() && m_t > 0.0) {
+        return Err(BranchError::OutOfRange {
+            name: "m_t",
+            value: m_t,
+            range: "(0, inf)",
+        });
+    }
+    if !(start.0.is_finite() && start.0 > 0.0) {
+        return Err(BranchError::OutOfRange {
+            name: "start.w_top",
+            value: start.0,
+            range: "(0, inf)",
+        });
+    }
+    Ok(())
+}
+
+/// The branch of steady flows of `model`'s scene at hold-up `m_t` (4.23) in (w_top, φ): the
+/// zeros of r(w_top, φ) = H − w'_(4.22)/w at the depth where (4.23) gives m_t, with the model
+/// updated to each φ, followed both ways from `start` = (w_top, φ in degrees) by
+/// pseudo-arclength continuation in (ln w_top, φ) through its folds (the ends of the steady
+/// range at that hold-up) until it leaves the box or a corrector fails ([`HoldupPhiBranch::ends`]).
+///
+/// # Errors
+/// [`BranchError::OutOfRange`] for bad settings, m_t or start; [`BranchError::Model`] /
+/// [`BranchError::StartNotOnBranch`] when the start's residual fails or it cannot be
+/// corrected onto the branch.
+pub fn trace_holdup_phi_branch(
+    model: &Model,
+    m_t: f64,
+    start: (f64, f64),
+    cfg: &HoldupPhiBranchConfig,
+) -> Result<HoldupPhiBranch, BranchError> {
+    cfg.validate()?;
+    check_holdup_phi_start(m_t, start)?;
+    let c = cfg.boxed();
+    let z0 = (start.0.ln(), start.1);
+    let mut probe = Probe::new(holdup_phi_residual(model, m_t));
+    let mut b = follow_both_ways(|x, p| probe.eval(x, p), z0, &c)
+        .map_err(|e| start_error(e, phi_phys(z0.0, z0.1), HOLDUP_PHI_NAMES))?;
+    if let (Some(first), Some(last)) = (b.points.first(), b.points.last()) {
+        drop_noise_folds(&mut b.folds, (first.1, last.1), cfg.fold_tol)?;
+    }
+    let points = b
+        .points
+        .iter()
+        .map(|&(x, p)| HoldupPhiPoint {
+            w_top: x.exp(),
+            phi_deg: p,
+            residual: point_residual(&mut probe, x, p),
+        })
+        .collect();
+    let folds = b
+        .folds
+        .iter()
+        .map(|&f| HoldupPhiFold {
+            w_top: f.0.exp(),
+            phi_deg: f.1,
+            kind: kind_of(&b.points, f),
+        })
+        .collect();
+    let [back, fwd] = b.ends;
+    Ok(HoldupPhiBranch {
+        m_t,
+        points,
+        folds,
+        ends: [back.map_coords(phi_phys), fwd.map_coords(phi_phys)],
+        evaluations: probe.len(),
+        config: *cfg,
+    })
+}
+
+/// The branch at hold-up `m_t` followed from the flow `start` = (w_top, φ in degrees) in the
+/// direction `direction` in φ (its sign) to its first fold, in chunks of
+/// [`HoldupPhiBranchConfig::chunk_points`] (`solve::continuation::follow_to_first_fold`):
+/// the end of the steady range on that side when it is a fold, located to the corrector
+/// tolerance `x_tol·max(1, |ln w_top|, φ)`; otherwise how the branch ended (left the box in
+/// w_top, e.g. w_top → 0; a residual that failed, e.g. a packed base).
+///
+/// # Errors
+/// As [`trace_holdup_phi_branch`]; [`BranchError::OutOfRange`] for a `direction` that is zero
+/// or not finite.
+pub fn holdup_phi_edge(
+    model: &Model,
+    m_t: f64,
+    start: (f64, f64),
+    direction: f64,
+    cfg: &HoldupPhiBranchConfig,
+) -> Result<HoldupPhiEdge, BranchError> {
+    cfg.validate()?;
+    check_holdup_phi_start(m_t, start)?;
+    if !(direction.is_finite() && direction != 0.0) {
+        return Err(BranchError::OutOfRange {
+            name: "direction",
+            value: direction,
+            range: "finite, != 0",
+        });
+    }
+    let mut c = cfg.boxed();
+    c.direction = direction.signum();
+    let z0 = (start.0.ln(), start.1);
+    let mut probe = Probe::new(holdup_phi_residual(model, m_t));
+    let b = follow_to_first_fold(|x, p| probe.eval(x, p), z0, &c, cfg.chunk_points)
+        .map_err(|e| start_error(e, phi_phys(z0.0, z0.1), HOLDUP_PHI_NAMES))?;
+    let fold = b.folds.first().map(|&f| HoldupPhiFold {
+        w_top: f.0.exp(),
+        phi_deg: f.1,
+        kind: kind_of(&b.points, f),
+    });
+    let points = b
+        .points
+        .iter()
+        .map(|&(x, p)| HoldupPhiPoint {
+            w_top: x.exp(),
+            phi_deg: p,
+            residual: point_residual(&mut probe, x, p),
+        })
+        .collect();
+    Ok(HoldupPhiEdge {
+        fold,
+        points,
+        end: b.end.map_coords(phi_phys),
+        evaluations: probe.len(),
+    })
+}
+
+/// The branch of bases of the prescribed-w_top procedure (§4.5) of `scene` at free-surface
+/// temperature `w_top` in (m, φ), followed both ways from `start` = (m, φ in degrees) through
+/// its folds ([`follow_phi_branch`] one way; `cfg.stop_at_first_fold` and `chunk_points` are
+/// not used here), in order of travel in `cfg.continuation.direction`.
+///
+/// # Errors
+/// As [`follow_phi_branch`].
+pub fn trace_phi_branch(
+    scene: &Scene,
+    w_top: f64,
+    start: (f64, f64),
+    cfg: &PhiBranchConfig,
+) -> Result<(PhiBranch, [BranchEnd; 2]), BranchError> {
+    cfg.validate()?;
+    if !(w_top.is_finite() && w_top > 0.0) {
+        return Err(BranchError::OutOfRange {
+            name: "w_top",
+            value: w_top,
+            range: "(0, inf)",
+        });
+    }
+    if !(start.0.is_finite() && start.0 > 0.0) {
+        return Err(BranchError::OutOfRange {
+            name: "start.m",
+            value: start.0,
+            range: "(0, inf)",
+        });
+    }
+    let base = Model::new(scene)?;
+    let residual = move |x: f64, phi: f64| -> Result<f64, InclineError> {
+        base.with_phi(phi)?
+            .residual_for_holdup(w_top, x.exp())
+            .map(|(_, b)| b.residual)
+    };
+    let mut probe = Probe::new(residual);
+    let mut c = cfg.continuation;
+    c.x_range = (cfg.m_range.0.ln(), cfg.m_range.1.ln());
+    c.p_range = cfg.phi_range_deg;
+    let z0 = (start.0.ln(), start.1);
+    let b = follow_both_ways(|x, p| probe.eval(x, p), z0, &c)
+        .map_err(|e| start_error(e, phi_phys(z0.0, z0.1), PHI_NAMES))?;
+    let points = b
+        .points
+        .iter()
+        .map(|&(x, p)| PhiPoint {
+            m: x.exp(),
+            phi_deg: p,
+            residual: point_residual(&mut probe, x, p),
+        })
+        .collect();
+    let folds = b
+        .folds
+        .iter()
+        .map(|&f| PhiFold {
+            phi_deg: f.1,
+            m: f.0.exp(),
+            kind: kind_of(&b.points, f),
+        })
+        .collect();
+    let [back, fwd] = b.ends;
+    let ends = [back.map_coords(phi_phys), fwd.map_coords(phi_phys)];
+    Ok((
+        PhiBranch {
+            w_top,
+            points,
+            folds,
+            end: ends[1].clone(),
+            evaluations: probe.len(),
+        },
+        ends,
+    ))
+}

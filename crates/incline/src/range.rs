@@ -29,9 +29,13 @@ use std::cell::Cell;
 use solve::root::{Root, RootConfig, find_root_from};
 use solve::{Preset, SolveError};
 
-use crate::branch::{BranchError, FoldKind, PhiBranchConfig, PhiFold, existence_edge};
+use crate::branch::{
+    BranchEnd, BranchError, FoldKind, HoldupPhiBranch, HoldupPhiBranchConfig, HoldupPhiFold, PhiBranchConfig,
+    PhiFold, existence_edge, trace_holdup_phi_branch,
+};
 use crate::scene::{MAX_PHI_DEG, Target};
 use crate::{InclineError, Model, Scalars, Solution};
+use solve::continuation::ContinuationConfig;
 
 /// Why a steady range or a crossing could not be found.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -180,6 +184,21 @@ pub enum RangeError {
         /// The scene's hold-up.
         m_t: f64,
     },
+    /// [`holdup_range`] needs a scene with a prescribed hold-up.
+    #[error("the range at a hold-up needs a prescribed flow.m_t (the scene prescribes flow.w_top = {w_top})")]
+    NeedsHoldup {
+        /// The scene's free-surface temperature.
+        w_top: f64,
+    },
+    /// The family at a fixed hold-up ended in a way that is no end of the steady range (a
+    /// corrector or a residual that failed, the point budget).
+    #[error("the family at m_t = {m_t} could not be followed to an end of the range: {reason}")]
+    FamilyEnd {
+        /// The hold-up.
+        m_t: f64,
+        /// The continuation's report.
+        reason: String,
+    },
 }
 
 /// The root finder's error on `what`, bracket (lo, hi), as a [`RangeError`]: the system's own
@@ -243,6 +262,49 @@ pub enum EndKind {
     Asymptote,
     /// Where the flow reaches a given depth β (φ_β2 of Figs 4.6, 4.7), by Brent on β(φ).
     Depth,
+    /// The family at a fixed hold-up tends to a limit as w_top → 0 ([`holdup_range`]): the
+    /// end is where it crosses the lowest w_top searched (`solver.scan.w_top_min`), by Brent
+    /// on φ at that w_top.
+    ColdLimit,
+    /// The family at a fixed hold-up grows deeper and hotter without bound toward this φ
+    /// ([`holdup_range`]): the end is where it crosses the highest w_top searched
+    /// (`solver.scan.w_top_max`), by Brent on φ at that w_top.
+    HotLimit,
+    /// The onset of a packed base: beyond it the column packs before it holds m_t
+    /// ([`holdup_range`]; located to the last continuation step).
+    Packed,
+}
+
+impl EndKind {
+    /// The criterion that defines an end of this kind, in words.
+    pub fn criterion(self) -> &'static str {
+        match self {
+            EndKind::Existence => "edge of existence (bisection of the existence of a flow)",
+            EndKind::GridEnd => "end of the searched interval of phi (flows exist there)",
+            EndKind::Fold => "fold of the family: two flows merge and none exists beyond",
+            EndKind::Asymptote => "asymptote: the base depth diverges as phi approaches it",
+            EndKind::Depth => "the flow reaches the given depth beta",
+            EndKind::ColdLimit => "asymptote as w_top -> 0: the family crosses the lowest w_top searched",
+            EndKind::HotLimit => {
+                "asymptote as w_top grows (the flow deepens without bound): the family crosses the highest w_top searched"
+            }
+            EndKind::Packed => "onset of a packed base: beyond it the column packs before it holds m_t",
+        }
+    }
+
+    /// A short name (`fold`, `cold_limit`, …) for tables and JSON.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            EndKind::Existence => "existence",
+            EndKind::GridEnd => "grid_end",
+            EndKind::Fold => "fold",
+            EndKind::Asymptote => "asymptote",
+            EndKind::Depth => "depth",
+            EndKind::ColdLimit => "cold_limit",
+            EndKind::HotLimit => "hot_limit",
+            EndKind::Packed => "packed",
+        }
+    }
 }
 
 /// One end of a range.
@@ -919,4 +981,405 @@ pub fn sign_change(
         to_deg: to,
         points: n,
     })
+}
+
+/// Settings of [`holdup_range`] (the steady range at a fixed hold-up, by continuation).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HoldupRangeConfig {
+    /// The continuation of the family in (ln w_top, φ) (its box in w_top is the model's scan
+    /// range, so that the range is the one `Model::solve` sees; its box in φ is
+    /// [`phi_min_deg`, `phi_max_deg`] of `search`). The folds are located to its corrector
+    /// tolerance `x_tol·max(1, |ln w_top|, φ)`.
+    ///
+    /// [`phi_min_deg`]: RangeConfig::phi_min_deg
+    /// [`phi_max_deg`]: RangeConfig::phi_max_deg
+    pub continuation: ContinuationConfig,
+    /// Noise folds: [`HoldupPhiBranchConfig::fold_tol`].
+    pub fold_tol: f64,
+    /// Brent on φ where the family crosses the end of the w_top range ([`EndKind::ColdLimit`],
+    /// [`EndKind::HotLimit`]): converged to `x_tol·max(1, φ)`.
+    pub end: RootConfig,
+    /// Bracket search for that Brent: from a first half-width of the last continuation step
+    /// in φ, doubled at most `end_expansions` times, in [1, 60].
+    pub end_expansions: usize,
+    /// The grid walk from the scene's φ to the nearest φ with a flow, when the scene's φ has
+    /// none (its `grid_step_deg`, `phi_min_deg`, `phi_max_deg`; `edge` is not used).
+    pub search: RangeConfig,
+}
+
+impl HoldupRangeConfig {
+    /// The continuation of [`HoldupPhiBranchConfig::for_model`] (arclength steps 0.2 first,
+    /// 1e-6 smallest, 1 largest in (ln w_top, φ in degrees), at most 2 000 points) with the
+    /// corrector to x_tol 1e-6 / 1e-8 / 1e-10 (Fast / Default / Accurate; the residual is
+    /// computed to the ODE rtol 1e-9 of the default preset, so tighter is noise), fold_tol
+    /// 1e-5, the end crossings by Brent to the same x_tol in at most 100 iterations with at
+    /// most 40 bracket doublings, and the search grid of [`RangeConfig::preset`].
+    pub fn preset(p: Preset) -> Self {
+        let x_tol = match p {
+            Preset::Fast => 1e-6,
+            Preset::Default => 1e-8,
+            Preset::Accurate => 1e-10,
+        };
+        let mut continuation = HoldupPhiBranchConfig::default_continuation();
+        continuation.corrector.x_tol = x_tol;
+        HoldupRangeConfig {
+            continuation,
+            fold_tol: 1e-5,
+            end: RootConfig {
+                x_tol,
+                f_tol: 0.0,
+                max_iterations: 100,
+            },
+            end_expansions: 40,
+            search: RangeConfig::preset(p),
+        }
+    }
+
+    /// `OutOfRange` naming the first bad setting.
+    ///
+    /// # Errors
+    /// [`RangeError::OutOfRange`].
+    pub fn validate(&self) -> Result<(), RangeError> {
+        self.search.validate()?;
+        check_root("end", &self.end)?;
+        if !(1..=60).contains(&self.end_expansions) {
+            return Err(out_of_range(
+                "end_expansions",
+                self.end_expansions as f64,
+                "[1, 60]",
+            ));
+        }
+        if !(self.fold_tol.is_finite() && self.fold_tol >= 0.0) {
+            return Err(out_of_range("fold_tol", self.fold_tol, "finite, >= 0"));
+        }
+        self.continuation.validate().map_err(|e| match e {
+            SolveError::InvalidConfig { name, value, range } => RangeError::OutOfRange { name, value, range },
+            _ => out_of_range("continuation", f64::NAN, "a valid continuation setting"),
+        })
+    }
+
+    /// The branch settings for `model` (its scan range in w_top).
+    pub fn branch(&self, model: &Model) -> HoldupPhiBranchConfig {
+        HoldupPhiBranchConfig {
+            continuation: self.continuation,
+            phi_range_deg: (self.search.phi_min_deg, self.search.phi_max_deg),
+            fold_tol: self.fold_tol,
+            ..HoldupPhiBranchConfig::for_model(model)
+        }
+    }
+}
+
+impl Default for HoldupRangeConfig {
+    /// [`HoldupRangeConfig::preset`] at [`Preset::Default`].
+    fn default() -> Self {
+        Self::preset(Preset::Default)
+    }
+}
+
+/// One end of the steady range at a fixed hold-up, with the flow there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HoldupRangeEnd {
+    /// The end (degrees).
+    pub phi_deg: f64,
+    /// What defines it: [`EndKind::Fold`], [`EndKind::ColdLimit`], [`EndKind::HotLimit`],
+    /// [`EndKind::Packed`] or [`EndKind::GridEnd`].
+    pub kind: EndKind,
+    /// The accuracy of `phi_deg` (degrees): the corrector tolerance at a fold, Brent's final
+    /// bracket at a limit, the last continuation step at a packed base, 0 at a grid end.
+    pub tolerance_deg: f64,
+    /// The free-surface temperature of the flow at the end.
+    pub w_top: f64,
+    /// The depth of that flow (base below the free surface), from its shot; NaN where the
+    /// shot fails at the end itself (a packed base).
+    pub depth: f64,
+}
+
+/// The steady range in φ of a scene at its hold-up, both ends found by continuation of the
+/// family of flows in (w_top, φ) ([`holdup_range`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct HoldupRange {
+    /// The hold-up.
+    pub m_t: f64,
+    /// The lower end.
+    pub lo: HoldupRangeEnd,
+    /// The upper end.
+    pub hi: HoldupRangeEnd,
+    /// The traced families (one per connected component met at the start φ).
+    pub families: Vec<HoldupPhiBranch>,
+    /// The φ the families were started from (degrees) and the flows found there.
+    pub start: (f64, usize),
+    /// Solves of the model (the search for a start).
+    pub solves: usize,
+    /// Residual evaluations of the continuation and the end crossings.
+    pub evaluations: usize,
+    /// The settings used.
+    pub config: HoldupRangeConfig,
+}
+
+impl HoldupRange {
+    /// Every fold of the traced families, in order along each.
+    pub fn folds(&self) -> Vec<HoldupPhiFold> {
+        self.families
+            .iter()
+            .flat_map(|f| f.folds.iter().copied())
+            .collect()
+    }
+}
+
+/// Whether the family crosses φ = `phi` on a segment whose w_top interval contains `w` (so the
+/// flow at (w, φ) lies on it; segments are short, and flows at one φ are far apart in w_top
+/// except next to a fold, where both lie on the family anyway).
+fn passes(b: &HoldupPhiBranch, phi: f64, w: f64) -> bool {
+    b.points.windows(2).any(|p| {
+        let (a, c) = (p[0], p[1]);
+        let crosses = (a.phi_deg - phi) * (c.phi_deg - phi) <= 0.0;
+        crosses && w >= a.w_top.min(c.w_top) * (1.0 - 1e-9) && w <= a.w_top.max(c.w_top) * (1.0 + 1e-9)
+    })
+}
+
+/// The steady range in φ of `model`'s scene at its hold-up m_t (4.23), both ends found by
+/// continuation of the family of flows in (w_top, φ) at that m_t
+/// ([`crate::branch::trace_holdup_phi_branch`]) from the flows at the scene's φ (or, when it
+/// has none, at the nearest point with a flow of the grid of `cfg.search`), each connected
+/// family traced once. The ends are the smallest and largest φ of the families, each with the
+/// criterion that defines it:
+/// * [`EndKind::Fold`]: an extremum of φ along the family, where two flows merge (refined to
+///   the corrector tolerance);
+/// * [`EndKind::ColdLimit`] / [`EndKind::HotLimit`]: an end of the family where it leaves the
+///   searched w_top range at its low end (the family tends to a limit as w_top → 0) or its high
+///   end (deepening without bound), located by Brent on φ at that w_top;
+/// * [`EndKind::Packed`]: an end where the residual fails because the column packs;
+/// * [`EndKind::GridEnd`]: the family reaches the end of the searched φ interval.
+///
+/// # Errors
+/// [`RangeError::NeedsHoldup`] for a w_top scene; [`RangeError::OutOfRange`] for bad settings;
+/// [`RangeError::NoFlowOnGrid`] when no grid point has a flow; [`RangeError::Branch`] when a
+/// family cannot be started; [`RangeError::FamilyEnd`] for an end that is none of the above;
+/// [`RangeError::NotConverged`] / [`RangeError::Root`] for an end crossing; [`RangeError::Model`].
+pub fn holdup_range(model: &Model, cfg: &HoldupRangeConfig) -> Result<HoldupRange, RangeError> {
+    let m_t = match model.target() {
+        Target::Holdup(m_t) => m_t,
+        Target::TopTemperature { w_top, .. } => return Err(RangeError::NeedsHoldup { w_top }),
+    };
+    cfg.validate()?;
+    let search = &cfg.search;
+    let phi0 = model.scene().flow.phi_deg;
+    // The flows at the scene's φ, or at the nearest grid point with a flow.
+    let step = search.grid_step_deg;
+    let domain = (search.phi_min_deg, search.phi_max_deg);
+    let n = ((domain.1 - domain.0) / step).ceil() as usize + 1;
+    let mut solves = 0;
+    let mut start = None;
+    'search: for k in 0..=n {
+        let ks = k as f64 * step;
+        let candidates = if k == 0 {
+            [phi0, f64::NAN]
+        } else {
+            [phi0 - ks, phi0 + ks]
+        };
+        for p in candidates {
+            if p >= domain.0 && p <= domain.1 {
+                solves += 1;
+                if let Some((_, sols)) = flows_or_none(model, p)? {
+                    start = Some((p, sols));
+                    break 'search;
+                }
+            }
+        }
+    }
+    let Some((phi_s, sols)) = start else {
+        return Err(RangeError::NoFlowOnGrid {
+            step_deg: step,
+            points: solves,
+            from_deg: domain.0,
+            to_deg: domain.1,
+        });
+    };
+    let bcfg = cfg.branch(model);
+    let mut families: Vec<HoldupPhiBranch> = Vec::new();
+    for s in &sols {
+        let w = s.scalars.w_top;
+        if families.iter().any(|f| passes(f, phi_s, w)) {
+            continue;
+        }
+        let fam =
+            trace_holdup_phi_branch(model, m_t, (w, phi_s), &bcfg).map_err(|source| RangeError::Branch {
+                start_deg: phi_s,
+                source: Box::new(source),
+            })?;
+        families.push(fam);
+    }
+    let mut evaluations: usize = families.iter().map(|f| f.evaluations).sum();
+    // Candidate ends: the folds and both ends of every family.
+    let tol = |w: f64, p: f64| cfg.continuation.corrector.x_tol * 1f64.max(w.ln().abs()).max(p.abs());
+    let depth_at = |w: f64, p: f64| -> f64 {
+        model
+            .with_phi(p)
+            .and_then(|m| m.residual_for_holdup(w, m_t))
+            .map_or(f64::NAN, |(_, b)| b.depth)
+    };
+    let mut ends: Vec<HoldupRangeEnd> = Vec::new();
+    for fam in &families {
+        for f in &fam.folds {
+            ends.push(HoldupRangeEnd {
+                phi_deg: f.phi_deg,
+                kind: EndKind::Fold,
+                tolerance_deg: tol(f.w_top, f.phi_deg),
+                w_top: f.w_top,
+                depth: depth_at(f.w_top, f.phi_deg),
+            });
+        }
+        let (Some(&first), Some(&last)) = (fam.points.first(), fam.points.last()) else {
+            continue;
+        };
+        for (end, inside) in [(&fam.ends[0], first), (&fam.ends[1], last)] {
+            let e = family_end(model, m_t, end, inside, &bcfg, cfg, &mut evaluations)?;
+            if let Some(mut e) = e {
+                if e.depth.is_nan() && e.kind != EndKind::Packed {
+                    e.depth = depth_at(e.w_top, e.phi_deg);
+                }
+                ends.push(e);
+            }
+        }
+    }
+    let lo = ends
+        .iter()
+        .copied()
+        .min_by(|a, b| a.phi_deg.total_cmp(&b.phi_deg));
+    let hi = ends
+        .iter()
+        .copied()
+        .max_by(|a, b| a.phi_deg.total_cmp(&b.phi_deg));
+    let (Some(lo), Some(hi)) = (lo, hi) else {
+        return Err(RangeError::FamilyEnd {
+            m_t,
+            reason: "the family is a closed curve without folds".into(),
+        });
+    };
+    Ok(HoldupRange {
+        m_t,
+        lo,
+        hi,
+        families,
+        start: (phi_s, sols.len()),
+        solves,
+        evaluations,
+        config: *cfg,
+    })
+}
+
+/// The end of the range where a family ends (`None` for a closed family), from how it ended
+/// and its last point `inside`.
+fn family_end(
+    model: &Model,
+    m_t: f64,
+    end: &BranchEnd,
+    inside: crate::branch::HoldupPhiPoint,
+    bcfg: &HoldupPhiBranchConfig,
+    cfg: &HoldupRangeConfig,
+    evaluations: &mut usize,
+) -> Result<Option<HoldupRangeEnd>, RangeError> {
+    let (w_lo, w_hi) = bcfg.w_range;
+    let (p_lo, p_hi) = bcfg.phi_range_deg;
+    match end {
+        BranchEnd::Closed => Ok(None),
+        BranchEnd::LeftBox { x: w, p } if *w <= w_lo || *w >= w_hi => {
+            let (kind, w_b) = if *w <= w_lo {
+                (EndKind::ColdLimit, w_lo)
+            } else {
+                (EndKind::HotLimit, w_hi)
+            };
+            let (phi, width, evals) = crossing_at_w(model, m_t, w_b, inside, *w, *p, cfg)?;
+            *evaluations += evals;
+            Ok(Some(HoldupRangeEnd {
+                phi_deg: phi,
+                kind,
+                tolerance_deg: width,
+                w_top: w_b,
+                depth: f64::NAN,
+            }))
+        }
+        BranchEnd::LeftBox { p, .. } => {
+            let edge = if *p <= p_lo { p_lo } else { p_hi };
+            Ok(Some(HoldupRangeEnd {
+                phi_deg: edge,
+                kind: EndKind::GridEnd,
+                tolerance_deg: 0.0,
+                w_top: inside.w_top,
+                depth: f64::NAN,
+            }))
+        }
+        BranchEnd::ResidualFailed {
+            p,
+            error: Some(InclineError::ReachedPacking { .. }),
+            ..
+        } => Ok(Some(HoldupRangeEnd {
+            phi_deg: inside.phi_deg,
+            kind: EndKind::Packed,
+            tolerance_deg: (p - inside.phi_deg).abs(),
+            w_top: inside.w_top,
+            depth: f64::NAN,
+        })),
+        other => Err(RangeError::FamilyEnd {
+            m_t,
+            reason: format!(
+                "after w_top = {}, phi = {} deg: {other:?}",
+                inside.w_top, inside.phi_deg
+            ),
+        }),
+    }
+}
+
+/// The φ where the family at m_t crosses w_top = `w_b` (an end of the searched w_top range),
+/// between its last point `inside` and the point (`w_out`, `p_out`) beyond: Brent on φ of the
+/// residual at w_b, from a bracket grown around the interpolated φ. Returns (φ, the final
+/// bracket width, residual evaluations).
+fn crossing_at_w(
+    model: &Model,
+    m_t: f64,
+    w_b: f64,
+    inside: crate::branch::HoldupPhiPoint,
+    w_out: f64,
+    p_out: f64,
+    cfg: &HoldupRangeConfig,
+) -> Result<(f64, f64, usize), RangeError> {
+    let evals = Cell::new(0usize);
+    let r = |p: f64| -> Result<f64, RangeError> {
+        evals.set(evals.get() + 1);
+        let m = model
+            .with_phi(p)
+            .map_err(|source| RangeError::Model { phi_deg: p, source })?;
+        m.residual_for_holdup(w_b, m_t)
+            .map(|(_, b)| b.residual)
+            .map_err(|source| RangeError::Model { phi_deg: p, source })
+    };
+    let (la, lb, lw) = (inside.w_top.ln(), w_out.ln(), w_b.ln());
+    let t = if lb == la { 0.0 } else { (lw - la) / (lb - la) };
+    let guess = inside.phi_deg + t * (p_out - inside.phi_deg);
+    let (p_lo, p_hi) = (cfg.search.phi_min_deg, cfg.search.phi_max_deg);
+    let mut h = (p_out - inside.phi_deg).abs().max(1e-9);
+    let mut bracket = None;
+    for _ in 0..cfg.end_expansions {
+        let (a, b) = ((guess - h).max(p_lo), (guess + h).min(p_hi));
+        let (fa, fb) = (r(a)?, r(b)?);
+        if (fa < 0.0) != (fb < 0.0) || fa == 0.0 || fb == 0.0 {
+            bracket = Some(((a, fa), (b, fb)));
+            break;
+        }
+        h *= 2.0;
+    }
+    let Some((a, b)) = bracket else {
+        return Err(RangeError::Root {
+            what: "end of the family at the end of the w_top range",
+            lo_deg: guess - h,
+            hi_deg: guess + h,
+            reason: format!(
+                "no sign change of the residual at w_top = {w_b} after {} doublings",
+                cfg.end_expansions
+            ),
+        });
+    };
+    let root = find_root_from(&r, a, b, &cfg.end)
+        .map_err(|e| root_error("end of the family at the end of the w_top range", (a.0, b.0), e))?;
+    Ok((root.x, root.bracket.1 - root.bracket.0, evals.get()))
 }
