@@ -138,6 +138,56 @@ pub trait Application: Send + Sync + 'static {
 
     /// The scalars in [`Self::SCALAR_COLUMNS`] order.
     fn scalar_values(scalars: &Self::Scalars) -> Vec<f64>;
+
+    /// The dotted scene keys `granbc branch --param` can follow (empty: no `branch`).
+    const BRANCH_PARAMS: &'static [&'static str] = &[];
+
+    /// `granbc range`: the range of the application's control parameter in which the scene
+    /// has a solution, each end with the criterion that defines it
+    /// ([`crate::range::RangeReport`]). Optional: the default is
+    /// [`CliError::Unsupported`].
+    ///
+    /// # Errors
+    /// [`CliError::Unsupported`] for an application without a range; the application's
+    /// errors otherwise.
+    fn range(scene: &Self::Scene) -> Result<crate::range::RangeReport, CliError> {
+        let _ = scene;
+        Err(CliError::Unsupported {
+            application: Self::NAME.into(),
+            command: "range",
+        })
+    }
+
+    /// `granbc branch --param KEY`: the solution family of the scene followed in `key` through
+    /// its folds ([`crate::branch::BranchReport`]). Optional: the default is
+    /// [`CliError::Unsupported`].
+    ///
+    /// # Errors
+    /// [`CliError::Unsupported`] for an application without branches;
+    /// [`CliError::UnsupportedParameter`] for a key not in [`Self::BRANCH_PARAMS`]; the
+    /// application's errors otherwise.
+    fn branch(scene: &Self::Scene, key: &str) -> Result<crate::branch::BranchReport, CliError> {
+        let _ = (scene, key);
+        Err(CliError::Unsupported {
+            application: Self::NAME.into(),
+            command: "branch",
+        })
+    }
+}
+
+/// The typed error for a `branch --param` key that `A` cannot follow, listing the keys it can.
+pub fn unsupported_parameter<A: Application>(key: &str) -> CliError {
+    if A::BRANCH_PARAMS.is_empty() {
+        return CliError::Unsupported {
+            application: A::NAME.into(),
+            command: "branch",
+        };
+    }
+    CliError::UnsupportedParameter {
+        application: A::NAME.into(),
+        key: key.into(),
+        supported: A::BRANCH_PARAMS.join(", "),
+    }
 }
 
 /// Something to do with the application a scene names: `visit::<A>()` is called with the

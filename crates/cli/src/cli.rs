@@ -94,7 +94,52 @@ pub enum Command {
         /// The scene file (TOML).
         scene: PathBuf,
     },
+    /// The steady range in phi at the scene's hold-up (or its fixed w_top): both ends by
+    /// continuation, each with its criterion, tolerance and the flow there.
+    #[command(after_help = RANGE_HELP)]
+    Range {
+        /// The scene file (TOML).
+        scene: PathBuf,
+        /// Output format (default: a readable summary; csv: the ends as a table; json: the
+        /// whole report).
+        #[arg(long, value_enum)]
+        format: Option<Format>,
+    },
+    /// Follow the scene's solution family in one parameter through its folds (continuation).
+    #[command(after_help = BRANCH_HELP)]
+    Branch {
+        /// The scene file (TOML).
+        scene: PathBuf,
+        /// Dotted scene key to follow: flow.m_t (the hold-up against w_top, Fig. 4.8) or
+        /// flow.phi_deg.
+        #[arg(long)]
+        param: String,
+        /// Write branch.csv + folds.csv (or branch.json) into this folder (default: the table
+        /// on stdout).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Table format.
+        #[arg(long, value_enum, default_value_t = Format::Csv)]
+        format: Format,
+        /// Also write branch.svg (with --out).
+        #[arg(long)]
+        plot: bool,
+    },
 }
+
+/// `granbc range --help` epilogue.
+const RANGE_HELP: &str = "Examples (scenes in examples/):
+  granbc range examples/fig4_09_three_flows.toml
+      m_t = 6.6: lower end a fold (flows #2, #3 merge), upper end where the flow deepens without bound
+  granbc range examples/fig4_06_cold_range.toml --format json
+      w_top = 1e-3 (the cold flows of Figs 4.6, 4.7): the fold phi_exist, phi at beta = 2, phi_max";
+
+/// `granbc branch --help` epilogue.
+const BRANCH_HELP: &str = "Examples (scenes in examples/):
+  granbc branch examples/fig4_08_incline_free_surface.toml --param flow.m_t --out out/fig4_08 --plot
+      Fig. 4.8: m_t against w_top at phi = 13.5 deg, its two folds in folds.csv
+  granbc branch examples/fig4_09_three_flows.toml --param flow.phi_deg --format json
+      the flows of hold-up 6.6 against phi, through the folds that end the steady range";
 
 fn stdout(text: &str) -> Result<(), CliError> {
     std::io::stdout()
@@ -186,6 +231,8 @@ impl Cli {
             Command::Run { format, .. } => *format == Some(Format::Json),
             Command::Sweep { format, .. } => *format == Format::Json,
             Command::Describe { .. } => false,
+            Command::Range { format, .. } => *format == Some(Format::Json),
+            Command::Branch { format, .. } => *format == Format::Json,
         }
     }
 }
@@ -280,6 +327,33 @@ pub fn execute(cli: Cli) -> Result<(), CliError> {
         Command::Describe { scene } => {
             let (text, name) = read_scene(&scene)?;
             with_application(&name, DescribeVisit { text })?
+        }
+        Command::Range { scene, format } => {
+            let (text, name) = read_scene(&scene)?;
+            stdout(&with_application(
+                &name,
+                crate::range::RangeVisit { text, format },
+            )??)
+        }
+        Command::Branch {
+            scene,
+            param,
+            out,
+            format,
+            plot,
+        } => {
+            let (text, name) = read_scene(&scene)?;
+            let visit = crate::branch::BranchVisit {
+                text,
+                param,
+                out,
+                format,
+                plot,
+            };
+            match with_application(&name, visit)?? {
+                Some(table) => stdout(&table),
+                None => Ok(()),
+            }
         }
     }
 }

@@ -78,6 +78,33 @@ pub enum CliError {
     /// A run request that cannot be carried out (e.g. `--plot` without `--out`).
     #[error("run: {0}")]
     Run(String),
+    /// The scene's application does not offer this command (e.g. `granbc range` for an
+    /// application without a steady range).
+    #[error("the {application} application has no {command}")]
+    Unsupported {
+        /// The application the scene names.
+        application: String,
+        /// The command (`range`, `branch`).
+        command: &'static str,
+    },
+    /// `granbc branch --param KEY` with a KEY the application cannot follow.
+    #[error("branch: the {application} application cannot follow `{key}`; supported: {supported}")]
+    UnsupportedParameter {
+        /// The application the scene names.
+        application: String,
+        /// The key asked for.
+        key: String,
+        /// The keys it can follow, comma-separated.
+        supported: String,
+    },
+    /// A range or branch request that cannot be carried out (e.g. `--plot` without `--out`).
+    #[error("{command}: {message}")]
+    Request {
+        /// The command.
+        command: &'static str,
+        /// What is wrong.
+        message: String,
+    },
     /// Any other failure of the model or the solver (reported by the application).
     #[error(transparent)]
     Failed(Box<dyn std::error::Error + Send + Sync>),
@@ -135,6 +162,7 @@ impl CliError {
             | CliError::BadValue { key, .. }
             | CliError::OutOfRange { key, .. } => Some(key),
             CliError::KeyChoice { keys, .. } => Some(keys),
+            CliError::UnsupportedParameter { key, .. } => Some(key),
             _ => None,
         }
     }

@@ -517,6 +517,16 @@ impl Application for Incline {
     fn scalar_values(s: &Scalars) -> Vec<f64> {
         scalar_values(s).to_vec()
     }
+
+    const BRANCH_PARAMS: &'static [&'static str] = &BRANCH_PARAMS;
+
+    fn range(scene: &Scene) -> Result<crate::range::RangeReport, CliError> {
+        range_report(scene)
+    }
+
+    fn branch(scene: &Scene, key: &str) -> Result<crate::branch::BranchReport, CliError> {
+        branch_report(scene, key)
+    }
 }
 
 impl AppError for SpecError {
@@ -618,5 +628,469 @@ fn interp(xs: &[f64], ys: &[f64], x: f64) -> f64 {
         y1
     } else {
         y0 + (y1 - y0) * (x - x0) / (x1 - x0)
+    }
+}
+
+// ---- `granbc range` and `granbc branch` for the incline (issue 9) ----
+
+/// A [`incline::range::RangeError`] as the command reports it: a model failure through the
+/// model's own error (its key, its exit code), no flow as [`CliError::NoSolution`], any
+/// other failure of the search as [`CliError::Failed`].
+fn range_error(e: incline::range::RangeError) -> CliError {
+    use incline::range::RangeError as R;
+    match e {
+        R::Model { source, .. } if !source.is_no_flow() => CliError::from(source),
+        e @ (R::Model { .. }
+        | R::NoFlowOnGrid { .. }
+        | R::OpenAbove { .. }
+        | R::NoDepth { .. }
+        | R::NoFlowInside { .. }) => CliError::NoSolution {
+            message: e.to_string(),
+            hint: String::new(),
+        },
+        other => CliError::Failed(Box::new(other)),
+    }
+}
+
+/// A [`incline::branch::BranchError`] as the command reports it (a model error through the
+/// model's own error).
+fn branch_error(e: incline::branch::BranchError) -> CliError {
+    match e {
+        incline::branch::BranchError::Model(m) => CliError::from(m),
+        other => CliError::Failed(Box::new(other)),
+    }
+}
+
+fn flow_map(pairs: &[(&str, f64)]) -> std::collections::BTreeMap<String, f64> {
+    pairs.iter().map(|(k, v)| ((*k).to_string(), *v)).collect()
+}
+
+fn fold_name(k: incline::branch::FoldKind) -> String {
+    match k {
+        incline::branch::FoldKind::Minimum => "minimum".into(),
+        incline::branch::FoldKind::Maximum => "maximum".into(),
+    }
+}
+
+/// `granbc range` of an incline scene: at a prescribed hold-up, both ends of the steady range
+/// in φ by continuation of the family of flows in (w_top, φ)
+/// ([`incline::range::holdup_range`]); at a prescribed w_top, the limits of the cold, dense
+/// flows of Figs 4.6, 4.7 ([`incline::range::dense_limits`]: the fold φ_exist, φ_max and φ at
+/// β = 2).
+///
+/// # Errors
+/// The scene's errors; [`CliError::NoSolution`] when no flow is found; [`CliError::Failed`]
+/// when an end cannot be located.
+pub fn range_report(scene: &Scene) -> Result<crate::range::RangeReport, CliError> {
+    use crate::range::{RangeCost, RangeEndReport, RangeFoldReport, RangeReport};
+    use incline::range::{
+        DenseRangeConfig, EndKind, HoldupRangeConfig, dense_flow, dense_limits, holdup_range,
+    };
+    use incline::scene::Target;
+    let model = Model::new(scene)?;
+    let solver = serde_json::to_value(Settings::from_record(model.solver_record())).unwrap_or_default();
+    let preset = scene.solver.preset.solve();
+    match model.target() {
+        Target::Holdup(m_t) => {
+            let cfg = HoldupRangeConfig::preset(preset);
+            let r = holdup_range(&model, &cfg).map_err(range_error)?;
+            let end = |name: &str, e: incline::range::HoldupRangeEnd| RangeEndReport {
+                end: name.into(),
+                value: e.phi_deg,
+                kind: e.kind.as_str().into(),
+                criterion: e.kind.criterion().into(),
+                tolerance: e.tolerance_deg,
+                flow: flow_map(&[("w_top", e.w_top), ("depth", e.depth), ("m_t", m_t)]),
+            };
+            let c = &cfg.continuation;
+            Ok(RangeReport {
+                application: Incline::NAME.into(),
+                parameter: "flow.phi_deg".into(),
+                fixed: format!("m_t = {m_t}"),
+                method: format!(
+                    "pseudo-arclength continuation of the flows of hold-up m_t in (ln w_top, phi) from the {} flow(s) at phi = {} deg, w_top in [{}, {}] (solver.scan); folds to the corrector tolerance {:e}*max(1, |ln w_top|, phi); ends at the w_top range by Brent on phi to {:e}*max(1, phi)",
+                    r.start.1,
+                    r.start.0,
+                    model.solver_record().w_range.0,
+                    model.solver_record().w_range.1,
+                    c.corrector.x_tol,
+                    cfg.end.x_tol
+                ),
+                ends: vec![end("lower", r.lo), end("upper", r.hi)],
+                folds: r
+                    .folds()
+                    .iter()
+                    .map(|f| RangeFoldReport {
+                        kind: fold_name(f.kind),
+                        value: f.phi_deg,
+                        flow: flow_map(&[("w_top", f.w_top), ("m_t", m_t)]),
+                    })
+                    .collect(),
+                settings: serde_json::json!({
+                    "corrector_x_tol": c.corrector.x_tol,
+                    "ds": c.ds, "ds_min": c.ds_min, "ds_max": c.ds_max,
+                    "max_points": c.max_points,
+                    "fold_tol": cfg.fold_tol,
+                    "end_x_tol": cfg.end.x_tol,
+                    "end_max_iterations": cfg.end.max_iterations,
+                    "end_expansions": cfg.end_expansions,
+                    "search_grid_step_deg": cfg.search.grid_step_deg,
+                    "phi_range_deg": [cfg.search.phi_min_deg, cfg.search.phi_max_deg],
+                    "solver": solver,
+                }),
+                cost: RangeCost {
+                    solves: r.solves,
+                    evaluations: r.evaluations,
+                },
+            })
+        }
+        Target::TopTemperature { w_top, .. } => {
+            let cfg = DenseRangeConfig::preset(preset);
+            let l = dense_limits(&model, &cfg).map_err(range_error)?;
+            let flow_at = |phi: f64| -> Result<std::collections::BTreeMap<String, f64>, CliError> {
+                Ok(match dense_flow(&model, phi, cfg.m_min).map_err(range_error)? {
+                    Some((_, s)) => flow_map(&[
+                        ("phi_deg", phi),
+                        ("w_top", w_top),
+                        ("m_t", s.scalars.m_t),
+                        ("beta", s.scalars.beta),
+                        ("depth", s.scalars.depth),
+                    ]),
+                    None => flow_map(&[("w_top", w_top)]),
+                })
+            };
+            let half = |e: &incline::range::RangeEnd| e.bracket.1 - e.bracket.0;
+            let fold_tol = cfg.branch.continuation.corrector.x_tol * l.exist.phi_deg.max(1.0);
+            let ends = vec![
+                RangeEndReport {
+                    end: "lower".into(),
+                    value: l.exist.phi_deg,
+                    kind: EndKind::Fold.as_str().into(),
+                    criterion: "fold of the family of bases in (ln m, phi): the dense base and a base in the free-surface layer merge; none below".into(),
+                    tolerance: fold_tol,
+                    flow: flow_map(&[("w_top", w_top), ("m_t", l.fold.m)]),
+                },
+                RangeEndReport {
+                    end: "upper".into(),
+                    value: l.max.phi_deg,
+                    kind: l.max.kind.as_str().into(),
+                    criterion: l.max.kind.criterion().into(),
+                    tolerance: half(&l.max),
+                    // The flow just inside (the bracket's side with a flow).
+                    flow: flow_at(l.max.bracket.0)?,
+                },
+                RangeEndReport {
+                    end: format!("beta = {}", cfg.depth_beta),
+                    value: l.depth.phi_deg,
+                    kind: l.depth.kind.as_str().into(),
+                    criterion: format!(
+                        "the dense flow reaches depth beta = {} (the lower curve of Figs 4.6, 4.7)",
+                        cfg.depth_beta
+                    ),
+                    tolerance: half(&l.depth),
+                    flow: flow_at(l.depth.phi_deg)?,
+                },
+            ];
+            Ok(RangeReport {
+                application: Incline::NAME.into(),
+                parameter: "flow.phi_deg".into(),
+                fixed: format!("w_top = {w_top}"),
+                method: format!(
+                    "the cold, dense flows at fixed w_top (section 4.5): a scan in phi every {} deg; phi_exist by continuation of the bases in (ln m, phi) to their fold (corrector {:e}), confirmed by 0 bases {} deg below and >= 2 above; phi_max by bisection of the existence of a dense flow (m >= {}) to {:e}*max(1, phi); beta = {} by Brent to {:e}",
+                    cfg.scan_step_deg,
+                    cfg.branch.continuation.corrector.x_tol,
+                    cfg.fold_probe_deg,
+                    cfg.m_min,
+                    cfg.edge.x_tol,
+                    cfg.depth_beta,
+                    cfg.depth.x_tol
+                ),
+                ends,
+                folds: vec![RangeFoldReport {
+                    kind: fold_name(l.fold.kind),
+                    value: l.fold.phi_deg,
+                    flow: flow_map(&[("w_top", w_top), ("m_t", l.fold.m)]),
+                }],
+                settings: serde_json::json!({
+                    "scan_step_deg": cfg.scan_step_deg,
+                    "m_min": cfg.m_min,
+                    "edge_x_tol": cfg.edge.x_tol,
+                    "depth_x_tol": cfg.depth.x_tol,
+                    "depth_beta": cfg.depth_beta,
+                    "fold_probe_deg": cfg.fold_probe_deg,
+                    "corrector_x_tol": cfg.branch.continuation.corrector.x_tol,
+                    "solver": solver,
+                }),
+                cost: RangeCost {
+                    solves: l.solves,
+                    evaluations: l.branch_evaluations,
+                },
+            })
+        }
+    }
+}
+
+/// The keys `granbc branch --param` follows for an incline scene.
+pub const BRANCH_PARAMS: [&str; 2] = ["flow.m_t", "flow.phi_deg"];
+
+/// Columns of the branch table after the parameter and the family's unknown.
+const BRANCH_SCALARS: [&str; 6] = ["beta", "depth", "m_dot", "u_mean", "nu_mean", "slip"];
+
+fn branch_scalars(s: Option<&Scalars>) -> [f64; 6] {
+    s.map_or([f64::NAN; 6], |s| {
+        [s.beta, s.depth, s.m_dot, s.u_mean, s.nu_mean, s.slip]
+    })
+}
+
+fn end_text(end: &incline::branch::BranchEnd, names: (&str, &str)) -> String {
+    use incline::branch::BranchEnd as E;
+    match end {
+        E::LeftBox { x, p } => format!("left the box at {} = {x}, {} = {p}", names.0, names.1),
+        E::CorrectorFailed { x, p, .. } => {
+            format!("corrector failed near {} = {x}, {} = {p}", names.0, names.1)
+        }
+        E::ResidualFailed { x, p, error } => format!(
+            "residual failed near {} = {x}, {} = {p}{}",
+            names.0,
+            names.1,
+            error.as_ref().map_or(String::new(), |e| format!(": {e}"))
+        ),
+        E::MaxPoints => "point budget (max_points) exhausted".into(),
+        E::Closed => "closed curve".into(),
+        E::FoldReached => "stopped at the first fold".into(),
+    }
+}
+
+/// The flow of `model` at w_top near `w` (a point of a family), if `solve_near` lands on it
+/// (to 1e-6 in ln w_top; it may jump to a neighbouring flow near a fold, or fail at the fold).
+fn flow_near(model: &Model, w: f64) -> Option<Scalars> {
+    let s = model.solve_near(w).ok()?;
+    ((s.scalars.w_top / w).ln().abs() <= 1e-6).then_some(s.scalars)
+}
+
+/// `granbc branch --param KEY` of an incline scene: `flow.m_t`, the hold-up family against
+/// w_top through its folds ([`incline::branch::follow_holdup_branch`] from the first flow of
+/// a hold-up scene, [`incline::branch::trace_holdup_branch`] from the prescribed w_top);
+/// `flow.phi_deg`, the family in φ at the scene's hold-up
+/// ([`incline::range::holdup_range`]'s families) or at its prescribed w_top
+/// ([`incline::branch::trace_phi_branch`]). Each point carries the scalars of the flow there
+/// (NaN where `solve_near` does not land on it, e.g. at a fold).
+///
+/// # Errors
+/// [`CliError::UnsupportedParameter`] for another key; the scene's, solve's and
+/// continuation's errors.
+pub fn branch_report(scene: &Scene, key: &str) -> Result<crate::branch::BranchReport, CliError> {
+    use crate::branch::{BranchCost, BranchFoldReport, BranchReport};
+    use incline::branch::{
+        HoldupBranchConfig, PhiBranchConfig, follow_holdup_branch, trace_holdup_branch, trace_phi_branch,
+    };
+    use incline::range::{HoldupRangeConfig, dense_flow, holdup_range};
+    use incline::scene::Target;
+    let model = Model::new(scene)?;
+    let solver = serde_json::to_value(Settings::from_record(model.solver_record())).unwrap_or_default();
+    let mut columns: Vec<String> = vec![key.to_string()];
+    let mut solves = 0;
+    match (key, model.target()) {
+        ("flow.m_t", target) => {
+            let cfg = HoldupBranchConfig::for_model(&model);
+            let b = match target {
+                Target::Holdup(m_t) => {
+                    let flows = model.solve()?;
+                    solves += 1;
+                    let w = flows.solutions.first().map_or(cfg.w_start, |s| s.scalars.w_top);
+                    follow_holdup_branch(&model, (w, m_t), &cfg)
+                }
+                Target::TopTemperature { .. } => trace_holdup_branch(&model, &cfg),
+            }
+            .map_err(branch_error)?;
+            columns.push("w_top".into());
+            columns.extend(BRANCH_SCALARS.iter().map(|s| s.to_string()));
+            columns.push("residual".into());
+            let mut points = Vec::with_capacity(b.points.len());
+            for p in &b.points {
+                solves += 1;
+                let s = model.with_holdup(p.m_t).ok().and_then(|m| flow_near(&m, p.w_top));
+                let mut row = vec![p.m_t, p.w_top];
+                row.extend(branch_scalars(s.as_ref()));
+                row.push(p.residual);
+                points.push(row);
+            }
+            let nan_tail = vec![f64::NAN; BRANCH_SCALARS.len() + 1];
+            let folds = b
+                .folds
+                .iter()
+                .map(|f| BranchFoldReport {
+                    kind: fold_name(f.kind),
+                    values: [vec![f.m_t, f.w_top], nan_tail.clone()].concat(),
+                })
+                .collect();
+            let c = &cfg.continuation;
+            Ok(BranchReport {
+                application: Incline::NAME.into(),
+                parameter: key.into(),
+                fixed: format!("phi = {} deg", scene.flow.phi_deg),
+                columns,
+                points,
+                folds,
+                ends: [
+                    end_text(&b.ends[0], ("w_top", "m_t")),
+                    end_text(&b.ends[1], ("w_top", "m_t")),
+                ],
+                plot_x: 1,
+                log_x: true,
+                settings: serde_json::json!({
+                    "w_range": [cfg.w_range.0, cfg.w_range.1],
+                    "m_range": [cfg.m_range.0, cfg.m_range.1],
+                    "fold_tol": cfg.fold_tol,
+                    "corrector_x_tol": c.corrector.x_tol,
+                    "ds": c.ds, "ds_min": c.ds_min, "ds_max": c.ds_max,
+                    "max_points": c.max_points,
+                    "solver": solver,
+                }),
+                cost: BranchCost {
+                    evaluations: b.evaluations,
+                    solves,
+                },
+            })
+        }
+        ("flow.phi_deg", Target::Holdup(m_t)) => {
+            let cfg = HoldupRangeConfig::preset(scene.solver.preset.solve());
+            let r = holdup_range(&model, &cfg).map_err(range_error)?;
+            solves += r.solves;
+            columns.push("w_top".into());
+            columns.extend(BRANCH_SCALARS.iter().map(|s| s.to_string()));
+            columns.push("residual".into());
+            columns.push("family".into());
+            let mut points = Vec::new();
+            for (k, fam) in r.families.iter().enumerate() {
+                for p in &fam.points {
+                    solves += 1;
+                    let s = model
+                        .with_phi(p.phi_deg)
+                        .ok()
+                        .and_then(|m| flow_near(&m, p.w_top));
+                    let mut row = vec![p.phi_deg, p.w_top];
+                    row.extend(branch_scalars(s.as_ref()));
+                    row.push(p.residual);
+                    row.push((k + 1) as f64);
+                    points.push(row);
+                }
+            }
+            let folds = r
+                .families
+                .iter()
+                .enumerate()
+                .flat_map(|(k, fam)| {
+                    fam.folds.iter().map(move |f| BranchFoldReport {
+                        kind: fold_name(f.kind),
+                        values: [
+                            vec![f.phi_deg, f.w_top],
+                            vec![f64::NAN; BRANCH_SCALARS.len() + 1],
+                            vec![(k + 1) as f64],
+                        ]
+                        .concat(),
+                    })
+                })
+                .collect();
+            let names = ("w_top", "phi_deg");
+            let first = &r.families[0];
+            let c = &cfg.continuation;
+            Ok(BranchReport {
+                application: Incline::NAME.into(),
+                parameter: key.into(),
+                fixed: format!("m_t = {m_t}"),
+                columns,
+                points,
+                folds,
+                ends: [end_text(&first.ends[0], names), end_text(&first.ends[1], names)],
+                plot_x: 1,
+                log_x: true,
+                settings: serde_json::json!({
+                    "w_range": [first.config.w_range.0, first.config.w_range.1],
+                    "phi_range_deg": [first.config.phi_range_deg.0, first.config.phi_range_deg.1],
+                    "fold_tol": cfg.fold_tol,
+                    "corrector_x_tol": c.corrector.x_tol,
+                    "ds": c.ds, "ds_min": c.ds_min, "ds_max": c.ds_max,
+                    "max_points": c.max_points,
+                    "solver": solver,
+                }),
+                cost: BranchCost {
+                    evaluations: r.evaluations,
+                    solves,
+                },
+            })
+        }
+        ("flow.phi_deg", Target::TopTemperature { w_top, .. }) => {
+            let cfg = PhiBranchConfig::default();
+            let phi = scene.flow.phi_deg;
+            let m_min = incline::range::DenseRangeConfig::default().m_min;
+            solves += 1;
+            let start = dense_flow(&model, phi, m_min).map_err(range_error)?.ok_or_else(|| {
+                CliError::NoSolution {
+                    message: format!("no base of hold-up >= {m_min} at phi = {phi} deg, w_top = {w_top} to start the family from"),
+                    hint: String::new(),
+                }
+            })?;
+            let (b, ends) =
+                trace_phi_branch(scene, w_top, (start.1.scalars.m_t, phi), &cfg).map_err(branch_error)?;
+            columns.push("m_t".into());
+            columns.extend(BRANCH_SCALARS.iter().map(|s| s.to_string()));
+            columns.push("residual".into());
+            let mut points = Vec::with_capacity(b.points.len());
+            for p in &b.points {
+                solves += 1;
+                // The base of the prescribed-w_top procedure with this hold-up (to 1e-6).
+                let s = model
+                    .with_phi(p.phi_deg)
+                    .ok()
+                    .and_then(|m| m.solve().ok())
+                    .and_then(|f| {
+                        f.solutions
+                            .into_iter()
+                            .find(|s| (s.scalars.m_t / p.m).ln().abs() <= 1e-6)
+                            .map(|s| s.scalars)
+                    });
+                let mut row = vec![p.phi_deg, p.m];
+                row.extend(branch_scalars(s.as_ref()));
+                row.push(p.residual);
+                points.push(row);
+            }
+            let folds = b
+                .folds
+                .iter()
+                .map(|f| BranchFoldReport {
+                    kind: fold_name(f.kind),
+                    values: [vec![f.phi_deg, f.m], vec![f64::NAN; BRANCH_SCALARS.len() + 1]].concat(),
+                })
+                .collect();
+            let c = &cfg.continuation;
+            Ok(BranchReport {
+                application: Incline::NAME.into(),
+                parameter: key.into(),
+                fixed: format!("w_top = {w_top}"),
+                columns,
+                points,
+                folds,
+                ends: [
+                    end_text(&ends[0], ("m", "phi_deg")),
+                    end_text(&ends[1], ("m", "phi_deg")),
+                ],
+                plot_x: 1,
+                log_x: true,
+                settings: serde_json::json!({
+                    "m_range": [cfg.m_range.0, cfg.m_range.1],
+                    "phi_range_deg": [cfg.phi_range_deg.0, cfg.phi_range_deg.1],
+                    "corrector_x_tol": c.corrector.x_tol,
+                    "ds": c.ds, "ds_min": c.ds_min, "ds_max": c.ds_max,
+                    "max_points": c.max_points,
+                    "solver": solver,
+                }),
+                cost: BranchCost {
+                    evaluations: b.evaluations,
+                    solves,
+                },
+            })
+        }
+        (other, _) => Err(crate::app::unsupported_parameter::<Incline>(other)),
     }
 }

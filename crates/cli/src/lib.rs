@@ -60,9 +60,11 @@
 //! ```
 
 pub mod app;
+pub mod branch;
 pub mod cli;
 mod error;
 pub mod incline;
+pub mod range;
 pub mod report;
 pub mod scene_io;
 pub mod sweep;
