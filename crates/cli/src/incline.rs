@@ -861,11 +861,23 @@ fn end_text(end: &incline::branch::BranchEnd, names: (&str, &str)) -> String {
     }
 }
 
-/// The flow of `model` at w_top near `w` (a point of a family), if `solve_near` lands on it
-/// (to 1e-6 in ln w_top; it may jump to a neighbouring flow near a fold, or fail at the fold).
-fn flow_near(model: &Model, w: f64) -> Option<Scalars> {
-    let s = model.solve_near(w).ok()?;
-    ((s.scalars.w_top / w).ln().abs() <= 1e-6).then_some(s.scalars)
+/// The scalars of the flow of `scene` at inclination `phi_deg`, free-surface temperature `w`
+/// and hold-up `m` (a point of a family): the base of the prescribed-w_top procedure (§4.5) at
+/// (φ, w) whose hold-up is m to 1e-6 relative (the family's points are on it to the corrector
+/// tolerance ~1e-8). Unlike a solve near a guess it cannot land on a neighbouring flow at a
+/// fold. `None` when the procedure finds no such base.
+fn flow_at(scene: &Scene, phi_deg: f64, w: f64, m: f64) -> Option<Scalars> {
+    let mut sc = scene.clone();
+    sc.flow.phi_deg = phi_deg;
+    sc.flow.w_top = Some(w);
+    sc.flow.m_t = None;
+    sc.flow.m_max = sc.flow.m_max.max(2.0 * m);
+    let flows = Model::new(&sc).ok()?.solve().ok()?;
+    flows
+        .solutions
+        .into_iter()
+        .find(|s| (s.scalars.m_t / m).ln().abs() <= 1e-6)
+        .map(|s| s.scalars)
 }
 
 /// `granbc branch --param KEY` of an incline scene: `flow.m_t`, the hold-up family against
@@ -874,7 +886,7 @@ fn flow_near(model: &Model, w: f64) -> Option<Scalars> {
 /// `flow.phi_deg`, the family in φ at the scene's hold-up
 /// ([`incline::range::holdup_range`]'s families) or at its prescribed w_top
 /// ([`incline::branch::trace_phi_branch`]). Each point carries the scalars of the flow there
-/// (NaN where `solve_near` does not land on it, e.g. at a fold).
+/// (from the prescribed-w_top procedure at the point; NaN where it finds no base of that hold-up).
 ///
 /// # Errors
 /// [`CliError::UnsupportedParameter`] for another key; the scene's, solve's and
@@ -909,7 +921,7 @@ pub fn branch_report(scene: &Scene, key: &str) -> Result<crate::branch::BranchRe
             let mut points = Vec::with_capacity(b.points.len());
             for p in &b.points {
                 solves += 1;
-                let s = model.with_holdup(p.m_t).ok().and_then(|m| flow_near(&m, p.w_top));
+                let s = flow_at(scene, scene.flow.phi_deg, p.w_top, p.m_t);
                 let mut row = vec![p.m_t, p.w_top];
                 row.extend(branch_scalars(s.as_ref()));
                 row.push(p.residual);
@@ -965,10 +977,7 @@ pub fn branch_report(scene: &Scene, key: &str) -> Result<crate::branch::BranchRe
             for (k, fam) in r.families.iter().enumerate() {
                 for p in &fam.points {
                     solves += 1;
-                    let s = model
-                        .with_phi(p.phi_deg)
-                        .ok()
-                        .and_then(|m| flow_near(&m, p.w_top));
+                    let s = flow_at(scene, p.phi_deg, p.w_top, m_t);
                     let mut row = vec![p.phi_deg, p.w_top];
                     row.extend(branch_scalars(s.as_ref()));
                     row.push(p.residual);
@@ -1039,17 +1048,7 @@ pub fn branch_report(scene: &Scene, key: &str) -> Result<crate::branch::BranchRe
             let mut points = Vec::with_capacity(b.points.len());
             for p in &b.points {
                 solves += 1;
-                // The base of the prescribed-w_top procedure with this hold-up (to 1e-6).
-                let s = model
-                    .with_phi(p.phi_deg)
-                    .ok()
-                    .and_then(|m| m.solve().ok())
-                    .and_then(|f| {
-                        f.solutions
-                            .into_iter()
-                            .find(|s| (s.scalars.m_t / p.m).ln().abs() <= 1e-6)
-                            .map(|s| s.scalars)
-                    });
+                let s = flow_at(scene, p.phi_deg, w_top, p.m);
                 let mut row = vec![p.phi_deg, p.m];
                 row.extend(branch_scalars(s.as_ref()));
                 row.push(p.residual);
