@@ -1383,3 +1383,68 @@ fn crossing_at_w(
         .map_err(|e| root_error("end of the family at the end of the w_top range", (a.0, b.0), e))?;
     Ok((root.x, root.bracket.1 - root.bracket.0, evals.get()))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::branch::holdup_phi_edge;
+    use crate::catalogue;
+
+    /// The Fig 4.9 scene (m_t = 6.6): the lower end is a fold (a minimum of φ), found again by
+    /// the one-way continuation from flow #3 toward smaller φ ([`holdup_phi_edge`], another
+    /// start and another stepping) to the sum of the two corrector tolerances; the upper end
+    /// is a hot limit at the highest w_top searched, its residual zero there to Brent's
+    /// bracket; the start's three flows lie on one family.
+    #[test]
+    fn fig4_9_range_by_continuation() {
+        let model = Model::new(&catalogue::fig4_9_three_flows()).unwrap();
+        let cfg = HoldupRangeConfig::default();
+        let r = holdup_range(&model, &cfg).unwrap();
+        assert_eq!(r.families.len(), 1, "the three flows at 13.5 deg are one family");
+        assert_eq!(r.start, (13.5, 3));
+        assert_eq!((r.lo.kind, r.hi.kind), (EndKind::Fold, EndKind::HotLimit));
+        let flows = model.solve().unwrap();
+        let w3 = flows.solutions[2].scalars.w_top;
+        let edge = holdup_phi_edge(&model, 6.6, (w3, 13.5), -1.0, &cfg.branch(&model)).unwrap();
+        let fold = edge.fold.expect("a fold toward smaller phi");
+        assert_eq!(fold.kind, FoldKind::Minimum);
+        assert!(
+            (fold.phi_deg - r.lo.phi_deg).abs() <= 2.0 * r.lo.tolerance_deg,
+            "{fold:?} {:?}",
+            r.lo
+        );
+        assert_eq!(r.hi.w_top, model.solver_record().w_range.1);
+        assert!(r.hi.tolerance_deg <= 2.0 * cfg.end.x_tol * r.hi.phi_deg);
+        assert!(r.lo.phi_deg < 13.5 && 13.5 < r.hi.phi_deg);
+    }
+
+    #[test]
+    fn holdup_range_refuses_a_w_top_scene_and_bad_settings() {
+        let w_scene = catalogue::free_surface(0.5, 0.9, 10.0, 1e-3);
+        let model = Model::new(&w_scene).unwrap();
+        assert!(matches!(
+            holdup_range(&model, &HoldupRangeConfig::default()),
+            Err(RangeError::NeedsHoldup { .. })
+        ));
+        let model = Model::new(&catalogue::fig4_9_three_flows()).unwrap();
+        let bad = HoldupRangeConfig {
+            end_expansions: 0,
+            ..HoldupRangeConfig::default()
+        };
+        assert!(matches!(
+            holdup_range(&model, &bad),
+            Err(RangeError::OutOfRange {
+                name: "end_expansions",
+                ..
+            })
+        ));
+        let bad = HoldupRangeConfig {
+            fold_tol: f64::NAN,
+            ..HoldupRangeConfig::default()
+        };
+        assert!(matches!(
+            holdup_range(&model, &bad),
+            Err(RangeError::OutOfRange { name: "fold_tol", .. })
+        ));
+    }
+}
