@@ -5,7 +5,7 @@
 //! `sweep` and `describe` are written once against the [`app::Application`] trait; a scene
 //! file names its application in the top-level key `application` (absent: `incline`), and
 //! each application implements the trait in its own module ([`incline`]: Chapter 4). The
-//! binary `granbc` has three subcommands:
+//! binary `granbc` has five subcommands:
 //!
 //! - `granbc run SCENE.toml [--out DIR] [--format csv|json] [--plot]` — every steady flow of
 //!   the scene, its scalars (β, ṁ (4.24), slip, u_top, u_bottom, ū, ν̄, w̄, w_top, w_base)
@@ -14,7 +14,12 @@
 //!   scalars over a grid of one or two dotted scene keys, in parallel (rayon), identical to a
 //!   serial run;
 //! - `granbc describe SCENE.toml` — the model terms the scene activates and the solver
-//!   settings.
+//!   settings;
+//! - `granbc range SCENE.toml [--format csv|json]` — the steady range in φ at the scene's
+//!   hold-up (or its fixed w_top), both ends by continuation with the criterion of each
+//!   ([`range`]; optional for an application: [`app::Application::range`]);
+//! - `granbc branch SCENE.toml --param KEY [--out DIR] [--format csv|json] [--plot]` — the
+//!   solution family followed through its folds ([`branch`]; [`app::Application::branch`]).
 //!
 //! A bad scene names the key and its allowed range ([`CliError`]); no input makes it panic.
 //!
