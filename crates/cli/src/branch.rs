@@ -107,25 +107,49 @@ impl BranchReport {
     }
 
     /// `branch.svg`: the parameter against the unknown of the family (log10 axis when
-    /// `log_x`), the folds as a second series of points.
+    /// `log_x`), drawn in order along the family; each fold as a short horizontal segment
+    /// through it (the family's tangent there: the parameter is stationary at a fold), a
+    /// series of its own.
     pub fn svg(&self) -> String {
         let tx = |x: f64| if self.log_x { x.log10() } else { x };
+        let nf = self.folds.len();
+        let width = 2 + nf;
         let mut rows: Vec<Vec<f64>> = self
             .points
             .iter()
             .filter(|r| r.len() > self.plot_x)
-            .map(|r| vec![tx(r[self.plot_x]), r[0], f64::NAN])
+            .map(|r| {
+                let mut row = vec![f64::NAN; width];
+                row[0] = tx(r[self.plot_x]);
+                row[1] = r[0];
+                row
+            })
             .collect();
-        for f in &self.folds {
+        // The tick's half-length: 2 % of the x extent of the family.
+        let (xlo, xhi) = rows
+            .iter()
+            .map(|r| r[0])
+            .filter(|x| x.is_finite())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
+                (a.min(x), b.max(x))
+            });
+        let half = if xhi > xlo { 0.02 * (xhi - xlo) } else { 0.1 };
+        let mut ys = vec![(1, self.parameter.clone())];
+        for (k, f) in self.folds.iter().enumerate() {
             if let (Some(&p), Some(&x)) = (f.values.first(), f.values.get(self.plot_x)) {
-                rows.push(vec![tx(x), f64::NAN, p]);
+                for dx in [-half, half] {
+                    let mut row = vec![f64::NAN; width];
+                    row[0] = tx(x) + dx;
+                    row[2 + k] = p;
+                    rows.push(row);
+                }
+                ys.push((2 + k, format!("fold {} ({})", k + 1, f.kind)));
             }
         }
-        rows.sort_by(|a, b| a[0].total_cmp(&b[0]));
         let xname = &self.columns[self.plot_x.min(self.columns.len() - 1)];
         let spec = PlotSpec {
             x: 0,
-            ys: vec![(1, self.parameter.clone()), (2, "folds".into())],
+            ys,
             x_label: if self.log_x {
                 format!("log10 {xname}")
             } else {

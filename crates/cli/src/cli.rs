@@ -131,7 +131,7 @@ pub enum Command {
 const RANGE_HELP: &str = "Examples (scenes in examples/):
   granbc range examples/fig4_09_three_flows.toml
       m_t = 6.6: lower end a fold (flows #2, #3 merge), upper end where the flow deepens without bound
-  granbc range examples/fig4_06_cold_range.toml --format json
+  granbc range examples/range/fig4_06_cold_range.toml --format json
       w_top = 1e-3 (the cold flows of Figs 4.6, 4.7): the fold phi_exist, phi at beta = 2, phi_max";
 
 /// `granbc branch --help` epilogue.

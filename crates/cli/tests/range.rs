@@ -130,7 +130,7 @@ fn fig4_6_row() -> [f64; 3] {
 /// figure's own check).
 #[test]
 fn cold_range_is_the_fig4_6_row() {
-    let r = range_report(&scene("fig4_06_cold_range")).unwrap();
+    let r = range_report(&scene("range/fig4_06_cold_range")).unwrap();
     let want = fig4_6_row();
     let got = [r.ends[0].value, r.ends[2].value, r.ends[1].value];
     let kinds: Vec<&str> = r.ends.iter().map(|e| e.kind.as_str()).collect();
