@@ -1110,7 +1110,8 @@ pub struct HoldupRange {
     pub start: (f64, usize),
     /// Solves of the model (the search for a start).
     pub solves: usize,
-    /// Residual evaluations of the continuation and the end crossings.
+    /// Residual evaluations (shots) of the continuation, the end crossings and the depths of
+    /// the flows at the ends.
     pub evaluations: usize,
     /// The settings used.
     pub config: HoldupRangeConfig,
@@ -1212,7 +1213,10 @@ pub fn holdup_range(model: &Model, cfg: &HoldupRangeConfig) -> Result<HoldupRang
     let mut evaluations: usize = families.iter().map(|f| f.evaluations).sum();
     // Candidate ends: the folds and both ends of every family.
     let tol = |w: f64, p: f64| cfg.continuation.corrector.x_tol * 1f64.max(w.ln().abs()).max(p.abs());
+    // The depth of the flow at an end: one more shot each, counted.
+    let depth_shots = Cell::new(0usize);
     let depth_at = |w: f64, p: f64| -> f64 {
+        depth_shots.set(depth_shots.get() + 1);
         model
             .with_phi(p)
             .and_then(|m| m.residual_for_holdup(w, m_t))
@@ -1263,7 +1267,7 @@ pub fn holdup_range(model: &Model, cfg: &HoldupRangeConfig) -> Result<HoldupRang
         families,
         start: (phi_s, sols.len()),
         solves,
-        evaluations,
+        evaluations: evaluations + depth_shots.get(),
         config: *cfg,
     })
 }
