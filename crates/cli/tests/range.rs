@@ -185,3 +185,88 @@ fn range_as_the_user_sees_it() {
     assert_eq!(v["error"]["key"], "material.e");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// An application that implements only the required items of the trait: `range` and
+/// `branch` answer with the typed "has no range/branch" error (exit 2), as a Chapter 6
+/// application will until it implements them.
+mod without_range {
+    use granbc_cli::CliError;
+    use granbc_cli::app::{AppError, Application, ErrorKind, Report, unsupported_parameter};
+    use granbc_cli::report::Format;
+
+    #[derive(Debug, thiserror::Error)]
+    #[error("never")]
+    pub struct Never;
+    impl AppError for Never {
+        fn kind(&self) -> ErrorKind {
+            ErrorKind::Failed
+        }
+    }
+
+    #[derive(serde::Serialize)]
+    pub struct Nothing;
+    impl Report for Nothing {
+        fn summary(&self) -> String {
+            String::new()
+        }
+        fn csv(&self) -> String {
+            String::new()
+        }
+        fn files(&self, _: Format, _: bool) -> Result<Vec<(String, String)>, CliError> {
+            Ok(Vec::new())
+        }
+    }
+
+    pub struct Bare;
+    impl Application for Bare {
+        const NAME: &'static str = "bare";
+        type Scene = ();
+        type Error = Never;
+        type Report = Nothing;
+        type Scalars = ();
+        type Settings = ();
+        const SCALAR_COLUMNS: &'static [&'static str] = &[];
+        fn validate(_: &()) -> Result<(), Never> {
+            Ok(())
+        }
+        fn describe(_: &()) -> Result<String, Never> {
+            Ok(String::new())
+        }
+        fn settings(_: &()) -> Result<(), Never> {
+            Ok(())
+        }
+        fn run(_: &()) -> Result<Nothing, CliError> {
+            Ok(Nothing)
+        }
+        fn solve_point(_: &()) -> Result<Vec<(String, ())>, Never> {
+            Ok(Vec::new())
+        }
+        fn scalar_values(_: &()) -> Vec<f64> {
+            Vec::new()
+        }
+    }
+
+    #[test]
+    fn an_application_without_range_or_branch_says_so() {
+        let e = Bare::range(&()).unwrap_err();
+        assert!(matches!(e, CliError::Unsupported { command: "range", .. }), "{e}");
+        assert_eq!(e.to_string(), "the bare application has no range");
+        assert_eq!(e.exit_code(), 2);
+        let e = Bare::branch(&(), "flow.m_t").unwrap_err();
+        assert_eq!(e.to_string(), "the bare application has no branch");
+        let e = unsupported_parameter::<Bare>("flow.m_t");
+        assert!(
+            matches!(
+                e,
+                CliError::Unsupported {
+                    command: "branch",
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        let e = unsupported_parameter::<granbc_cli::incline::Incline>("base.theta");
+        assert_eq!(e.key(), Some("base.theta"));
+        assert_eq!(e.exit_code(), 2);
+    }
+}
