@@ -177,3 +177,43 @@ fn csv_json_svg_and_errors() {
     assert!(String::from_utf8_lossy(&out.stdout).contains("granbc branch examples/"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// At a prescribed w_top (the cold example of Figs 4.6, 4.7) `branch --param flow.phi_deg`
+/// follows the bases in (m, φ) from the shallowest dense base (m ≥ 1e-3): it passes through
+/// that base as `run` finds it at the scene's φ
+/// (a crossing segment of φ = 10° brackets its hold-up, to the corrector tolerance), and one
+/// of its folds is the lower end φ_exist that `range` finds by the one-way continuation from
+/// another start (to the sum of the two corrector tolerances).
+#[test]
+fn the_phi_family_at_a_fixed_w_top_holds_the_range_fold() {
+    let sc = scene("range/fig4_06_cold_range");
+    let r = branch_report(&sc, "flow.phi_deg").unwrap();
+    assert_eq!(&r.columns[..2], ["flow.phi_deg", "m_t"]);
+    let x_tol = r.settings["corrector_x_tol"].as_f64().unwrap();
+    let run = Incline::run(&sc).unwrap();
+    let dense: Vec<f64> = run
+        .solutions
+        .iter()
+        .map(|s| s.scalars.m_t)
+        .filter(|m| *m >= 1e-3)
+        .collect();
+    assert!(!dense.is_empty());
+    let phi = sc.flow.phi_deg;
+    for m in dense.iter().take(1) {
+        let tol = x_tol * 1f64.max(m.ln().abs()).max(phi);
+        let on = r.points.windows(2).any(|p| {
+            let (a, b) = (p[0][1].min(p[1][1]), p[0][1].max(p[1][1]));
+            (p[0][0] - phi) * (p[1][0] - phi) <= 0.0 && a.ln() - tol <= m.ln() && m.ln() <= b.ln() + tol
+        });
+        assert!(on, "the dense base m_t = {m} at phi = {phi} is not on the family");
+    }
+    let range = granbc_cli::incline::range_report(&sc).unwrap();
+    let lo = &range.ends[0];
+    assert!(
+        r.folds
+            .iter()
+            .any(|f| f.kind == "minimum" && (f.values[0] - lo.value).abs() <= 2.0 * lo.tolerance),
+        "folds {:?}, range lower end {lo:?}",
+        r.folds
+    );
+}
