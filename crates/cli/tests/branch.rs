@@ -180,10 +180,10 @@ fn csv_json_svg_and_errors() {
 
 /// At a prescribed w_top (the cold example of Figs 4.6, 4.7) `branch --param flow.phi_deg`
 /// follows the bases in (m, φ) from the shallowest dense base (m ≥ 1e-3): it passes through
-/// that base as `run` finds it at the scene's φ
-/// (a crossing segment of φ = 10° brackets its hold-up, to the corrector tolerance), and one
-/// of its folds is the lower end φ_exist that `range` finds by the one-way continuation from
-/// another start (to the sum of the two corrector tolerances).
+/// that base as `run` finds it at the scene's φ (a crossing segment of φ = 10° brackets its
+/// hold-up, to the corrector tolerance), and one of its folds is the lower end φ_exist that
+/// `range` finds by the one-way continuation from another start (to the sum of the two
+/// corrector tolerances).
 #[test]
 fn the_phi_family_at_a_fixed_w_top_holds_the_range_fold() {
     let sc = scene("range/fig4_06_cold_range");

@@ -1108,7 +1108,7 @@ pub struct HoldupRange {
     pub families: Vec<HoldupPhiBranch>,
     /// The φ the families were started from (degrees) and the flows found there.
     pub start: (f64, usize),
-    /// Solves of the model (the search for a start).
+    /// Solves of the model (the search for a start, the flow at a grid end).
     pub solves: usize,
     /// Residual evaluations (shots) of the continuation, the end crossings and the depths of
     /// the flows at the ends.
@@ -1237,7 +1237,7 @@ pub fn holdup_range(model: &Model, cfg: &HoldupRangeConfig) -> Result<HoldupRang
             continue;
         };
         for (end, inside) in [(&fam.ends[0], first), (&fam.ends[1], last)] {
-            let e = family_end(model, m_t, end, inside, &bcfg, cfg, &mut evaluations)?;
+            let e = family_end(model, m_t, end, inside, cfg, &mut evaluations, &mut solves)?;
             if let Some(mut e) = e {
                 if e.depth.is_nan() && e.kind != EndKind::Packed {
                     e.depth = depth_at(e.w_top, e.phi_deg);
@@ -1279,10 +1279,11 @@ fn family_end(
     m_t: f64,
     end: &BranchEnd,
     inside: crate::branch::HoldupPhiPoint,
-    bcfg: &HoldupPhiBranchConfig,
     cfg: &HoldupRangeConfig,
     evaluations: &mut usize,
+    solves: &mut usize,
 ) -> Result<Option<HoldupRangeEnd>, RangeError> {
+    let bcfg = cfg.branch(model);
     let (w_lo, w_hi) = bcfg.w_range;
     let (p_lo, p_hi) = bcfg.phi_range_deg;
     match end {
@@ -1304,13 +1305,23 @@ fn family_end(
             }))
         }
         BranchEnd::LeftBox { p, .. } => {
+            // The flow at the edge itself: the one nearest the family's last point.
             let edge = if *p <= p_lo { p_lo } else { p_hi };
+            *solves += 1;
+            let flow = model
+                .with_phi(edge)
+                .and_then(|m| m.with_holdup(m_t))
+                .and_then(|m| m.solve_near(inside.w_top))
+                .map_err(|source| RangeError::Model {
+                    phi_deg: edge,
+                    source,
+                })?;
             Ok(Some(HoldupRangeEnd {
                 phi_deg: edge,
                 kind: EndKind::GridEnd,
                 tolerance_deg: 0.0,
-                w_top: inside.w_top,
-                depth: f64::NAN,
+                w_top: flow.scalars.w_top,
+                depth: flow.scalars.depth,
             }))
         }
         BranchEnd::ResidualFailed {
@@ -1420,6 +1431,31 @@ mod tests {
         assert_eq!(r.hi.w_top, model.solver_record().w_range.1);
         assert!(r.hi.tolerance_deg <= 2.0 * cfg.end.x_tol * r.hi.phi_deg);
         assert!(r.lo.phi_deg < 13.5 && 13.5 < r.hi.phi_deg);
+    }
+
+    /// Fig 4.16's uphill flows (ζ = 180°) exist down to the horizontal bed: the family reaches
+    /// the lowest φ searched, a grid end (the range may go on below), and ends above where it
+    /// deepens without bound.
+    #[test]
+    fn fig4_16_range_reaches_the_grid_end() {
+        let model = Model::new(&catalogue::fig4_16_uphill(2.12)).unwrap();
+        let cfg = HoldupRangeConfig::default();
+        let r = holdup_range(&model, &cfg).unwrap();
+        assert_eq!(
+            (r.lo.kind, r.lo.phi_deg),
+            (EndKind::GridEnd, cfg.search.phi_min_deg)
+        );
+        assert_eq!(r.hi.kind, EndKind::HotLimit);
+        assert!(r.hi.phi_deg > 2.12, "{:?}", r.hi);
+        // The flow at the grid end is a flow of the scene there (its residual vanishes).
+        let res = model
+            .with_phi(r.lo.phi_deg)
+            .unwrap()
+            .residual_for_holdup(r.lo.w_top, r.m_t)
+            .unwrap()
+            .1
+            .residual;
+        assert!(res.abs() < 1e-6, "{res}");
     }
 
     #[test]
