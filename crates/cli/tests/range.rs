@@ -163,7 +163,31 @@ fn range_as_the_user_sees_it() {
         assert!(e["flow"]["w_top"].is_f64(), "{e}");
     }
     assert!(v["cost"]["evaluations"].as_u64().unwrap() > 0);
-    // The help shows an example.
+    // CSV: a header naming the parameter, one row per end.
+    let out = granbc(&["range", s.to_str().unwrap(), "--format", "csv"]);
+    let csv = String::from_utf8_lossy(&out.stdout);
+    let mut lines = csv.lines();
+    assert!(
+        lines
+            .next()
+            .unwrap()
+            .starts_with("end,flow.phi_deg,kind,tolerance,"),
+        "{csv}"
+    );
+    let rows: Vec<&str> = lines.collect();
+    assert_eq!(rows.len(), 2, "{csv}");
+    assert!(
+        rows[0].starts_with("lower,") && rows[0].contains(",fold,"),
+        "{csv}"
+    );
+    assert!(
+        rows[1].starts_with("upper,") && rows[1].contains(",hot_limit,"),
+        "{csv}"
+    );
+    // The help shows an example; the top-level help lists the command.
+    let out = granbc(&["--help"]);
+    let help = String::from_utf8_lossy(&out.stdout);
+    assert!(help.contains("range") && help.contains("branch"), "{help}");
     let out = granbc(&["range", "--help"]);
     assert!(String::from_utf8_lossy(&out.stdout).contains("granbc range examples/"));
     // A failure (the family of bases at w_top = 0.3 leaves its box before a fold) exits 3 and
