@@ -765,7 +765,21 @@ pub fn range_report(scene: &Scene) -> Result<crate::range::RangeReport, CliError
         }
         Target::TopTemperature { w_top, .. } => {
             let cfg = DenseRangeConfig::preset(preset);
-            let l = dense_limits(&model, &cfg).map_err(range_error)?;
+            // The cold-flow limits of Figs 4.6, 4.7 where the scene is a cold one; otherwise
+            // (the family of bases leaves its box before the dense branch's fold, or has no
+            // dense flow) the range of the family at this w_top.
+            let l = match dense_limits(&model, &cfg) {
+                Ok(l) => l,
+                Err(
+                    incline::range::RangeError::Branch { .. }
+                    | incline::range::RangeError::FoldNotBracketed { .. }
+                    | incline::range::RangeError::FoldNotConfirmed { .. }
+                    | incline::range::RangeError::NoFlowOnGrid { .. }
+                    | incline::range::RangeError::OpenAbove { .. }
+                    | incline::range::RangeError::NoDepth { .. },
+                ) => return top_range_report(&model, w_top, preset, solver),
+                Err(e) => return Err(range_error(e)),
+            };
             let flow_at = |phi: f64| -> Result<std::collections::BTreeMap<String, f64>, CliError> {
                 Ok(match dense_flow(&model, phi, cfg.m_min).map_err(range_error)? {
                     Some((_, s)) => flow_map(&[
@@ -1111,4 +1125,65 @@ pub fn branch_report(scene: &Scene, key: &str) -> Result<crate::branch::BranchRe
         }
         (other, _) => Err(crate::app::unsupported_parameter::<Incline>(other)),
     }
+}
+
+/// `granbc range` of a w_top scene that is not one of the cold flows of Figs 4.6, 4.7: the
+/// family of bases at this w_top followed both ways from every flow at the scene's φ
+/// ([`incline::range::top_range`]).
+fn top_range_report(
+    model: &Model,
+    w_top: f64,
+    preset: solve::Preset,
+    solver: serde_json::Value,
+) -> Result<crate::range::RangeReport, CliError> {
+    use crate::range::{RangeCost, RangeEndReport, RangeFoldReport, RangeReport};
+    use incline::range::{TopRangeConfig, TopRangeEnd, top_range};
+    let cfg = TopRangeConfig::preset(preset);
+    let r = top_range(model, &cfg).map_err(range_error)?;
+    let end = |name: &str, e: TopRangeEnd| RangeEndReport {
+        end: name.into(),
+        value: e.phi_deg,
+        kind: e.kind.as_str().into(),
+        criterion: e.kind.criterion().into(),
+        tolerance: e.tolerance_deg,
+        flow: flow_map(&[("w_top", w_top), ("m_t", e.m)]),
+    };
+    let c = &cfg.branch.continuation;
+    Ok(RangeReport {
+        application: Incline::NAME.into(),
+        parameter: "flow.phi_deg".into(),
+        fixed: format!("w_top = {w_top}"),
+        method: format!(
+            "pseudo-arclength continuation of the bases at w_top = {w_top} in (ln m, phi) both ways from the {} flow(s) at phi = {} deg ({} famil{}), m in [{}, {}] (flow.m_max); folds to the corrector tolerance {:e}*max(1, phi); other ends to the last continuation step (not a cold scene: the limits of Figs 4.6, 4.7 need the dense branch's fold)",
+            r.start.1,
+            r.start.0,
+            r.families,
+            if r.families == 1 { "y" } else { "ies" },
+            cfg.branch.m_range.0,
+            model.scene().flow.m_max,
+            c.corrector.x_tol,
+        ),
+        ends: vec![end("lower", r.lo), end("upper", r.hi)],
+        folds: r
+            .folds
+            .iter()
+            .map(|f| RangeFoldReport {
+                kind: fold_name(f.kind),
+                value: f.phi_deg,
+                flow: flow_map(&[("w_top", w_top), ("m_t", f.m)]),
+            })
+            .collect(),
+        settings: serde_json::json!({
+            "corrector_x_tol": c.corrector.x_tol,
+            "ds": c.ds, "ds_min": c.ds_min, "ds_max": c.ds_max,
+            "max_points": c.max_points,
+            "m_range": [cfg.branch.m_range.0, model.scene().flow.m_max],
+            "phi_range_deg": [cfg.branch.phi_range_deg.0, cfg.branch.phi_range_deg.1],
+            "solver": solver,
+        }),
+        cost: RangeCost {
+            solves: 1,
+            evaluations: r.evaluations,
+        },
+    })
 }

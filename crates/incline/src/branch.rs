@@ -186,7 +186,7 @@ pub use solve::continuation::FoldKind;
 pub type BranchEnd = solve::continuation::BranchEnd<InclineError>;
 
 /// The typed error of an end that is not a wanted one, naming the physical quantities.
-fn end_error(
+pub(crate) fn end_error(
     end: BranchEnd,
     names: (&'static str, &'static str),
     points: usize,

@@ -31,7 +31,7 @@ use solve::{Preset, SolveError};
 
 use crate::branch::{
     BranchEnd, BranchError, FoldKind, HoldupPhiBranch, HoldupPhiBranchConfig, HoldupPhiFold, PhiBranchConfig,
-    PhiFold, existence_edge, trace_holdup_phi_branch,
+    PhiFold, PhiPoint, existence_edge, trace_holdup_phi_branch, trace_phi_branch,
 };
 use crate::scene::{MAX_PHI_DEG, Target};
 use crate::{InclineError, Model, Scalars, Solution};
@@ -273,6 +273,12 @@ pub enum EndKind {
     /// The onset of a packed base: beyond it the column packs before it holds m_t
     /// ([`holdup_range`]; located to the last continuation step).
     Packed,
+    /// The family at a fixed w_top thins to nothing toward this φ ([`top_range`]): its hold-up
+    /// falls below the smallest searched; located to the last continuation step.
+    Vanishing,
+    /// The family at a fixed w_top grows to the largest hold-up searched (`flow.m_max`) toward
+    /// this φ ([`top_range`]); located to the last continuation step.
+    HoldupLimit,
 }
 
 impl EndKind {
@@ -289,6 +295,10 @@ impl EndKind {
                 "asymptote as w_top grows (the flow deepens without bound): the family crosses the highest w_top searched"
             }
             EndKind::Packed => "onset of a packed base: beyond it the column packs before it holds m_t",
+            EndKind::Vanishing => {
+                "the flow thins to nothing: the hold-up of the family falls below the smallest searched"
+            }
+            EndKind::HoldupLimit => "the hold-up of the family reaches the largest searched (flow.m_max)",
         }
     }
 
@@ -303,6 +313,8 @@ impl EndKind {
             EndKind::ColdLimit => "cold_limit",
             EndKind::HotLimit => "hot_limit",
             EndKind::Packed => "packed",
+            EndKind::Vanishing => "vanishing",
+            EndKind::HoldupLimit => "holdup_limit",
         }
     }
 }
@@ -1487,4 +1499,248 @@ mod tests {
             Err(RangeError::OutOfRange { name: "fold_tol", .. })
         ));
     }
+}
+
+/// Settings of [`top_range`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TopRangeConfig {
+    /// The continuation of the family of bases in (ln m, φ) (its `m_range` upper end is
+    /// replaced by the scene's `flow.m_max`; `stop_at_first_fold` is not used).
+    pub branch: PhiBranchConfig,
+    /// Two flows at the scene's φ are on one traced family when its hold-up there agrees to
+    /// this relative tolerance, > 0.
+    pub same_flow_rel: f64,
+    /// A family whose point budget runs out with its last this many points within 1e-6·φ
+    /// of each other approaches an asymptote in φ ([`EndKind::Asymptote`]), ≥ 2.
+    pub stall_points: usize,
+}
+
+impl TopRangeConfig {
+    /// The continuation of [`PhiBranchConfig::default`] (at most 400 points), for every
+    /// preset (its corrector tolerance is the accuracy of a fold); flows at the scene's φ one
+    /// family within 1e-4 of their hold-up; an asymptote where the last 20 points stall.
+    pub fn preset(p: Preset) -> Self {
+        let _ = p;
+        TopRangeConfig {
+            branch: PhiBranchConfig::default(),
+            same_flow_rel: 1e-4,
+            stall_points: 20,
+        }
+    }
+
+    /// `OutOfRange` naming the first bad setting.
+    ///
+    /// # Errors
+    /// [`RangeError::OutOfRange`] or [`RangeError::Branch`].
+    pub fn validate(&self) -> Result<(), RangeError> {
+        if !(self.same_flow_rel.is_finite() && self.same_flow_rel > 0.0) {
+            return Err(out_of_range("same_flow_rel", self.same_flow_rel, "finite, > 0"));
+        }
+        if self.stall_points < 2 {
+            return Err(out_of_range("stall_points", self.stall_points as f64, ">= 2"));
+        }
+        self.branch.validate().map_err(|e| RangeError::Branch {
+            start_deg: f64::NAN,
+            source: Box::new(e),
+        })
+    }
+}
+
+impl Default for TopRangeConfig {
+    /// [`TopRangeConfig::preset`] at [`Preset::Default`].
+    fn default() -> Self {
+        Self::preset(Preset::Default)
+    }
+}
+
+/// The span in φ of the `n` points at the end of `points` where `pt` lies, when it is below
+/// 1e-6·max(1, φ): the family stalls in φ there.
+fn stalled(points: &[PhiPoint], pt: PhiPoint, n: usize) -> Option<f64> {
+    if points.len() < n || n < 2 {
+        return None;
+    }
+    let tail = if points.first() == Some(&pt) {
+        &points[..n]
+    } else {
+        &points[points.len() - n..]
+    };
+    let (lo, hi) = tail.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), q| {
+        (a.min(q.phi_deg), b.max(q.phi_deg))
+    });
+    (hi - lo <= 1e-6 * pt.phi_deg.abs().max(1.0)).then_some(hi - lo)
+}
+
+/// One end of [`top_range`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TopRangeEnd {
+    /// The end (degrees).
+    pub phi_deg: f64,
+    /// What kind of end: [`EndKind::Fold`], [`EndKind::Vanishing`], [`EndKind::HoldupLimit`],
+    /// [`EndKind::Packed`], [`EndKind::Asymptote`] or [`EndKind::GridEnd`].
+    pub kind: EndKind,
+    /// How well the end is located (degrees): the corrector tolerance at a fold, else the last
+    /// continuation step in φ.
+    pub tolerance_deg: f64,
+    /// The hold-up of the flow at the end.
+    pub m: f64,
+}
+
+/// The range in φ with a steady flow at a prescribed w_top ([`top_range`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TopRange {
+    /// The lower end.
+    pub lo: TopRangeEnd,
+    /// The upper end.
+    pub hi: TopRangeEnd,
+    /// Every fold of the families traced.
+    pub folds: Vec<PhiFold>,
+    /// The scene's φ and the number of flows there.
+    pub start: (f64, usize),
+    /// Families traced (flows at the scene's φ on none traced before).
+    pub families: usize,
+    /// Residual evaluations of the continuations.
+    pub evaluations: usize,
+}
+
+/// The steady range in φ at the scene's prescribed w_top: every flow at the scene's φ, its
+/// family of bases in (ln m, φ) followed both ways through its folds
+/// ([`crate::branch::trace_phi_branch`]), and the ends the extremes of φ over the families,
+/// each typed by where it lies: at a fold, or where a family leaves its box (the hold-up
+/// falls below the smallest searched, reaches `flow.m_max`, the column packs, or the φ
+/// interval ends). For the cold flows of Figs 4.6, 4.7, [`dense_limits`] gives the figures'
+/// limits (φ_exist, φ_max, φ at β = 2).
+///
+/// # Errors
+/// [`RangeError::NeedsTopTemperature`] for a hold-up scene; [`RangeError::Model`] when the
+/// scene's φ has no flow (or the solve fails); [`RangeError::Branch`] when a continuation
+/// fails, or ends by a failure other than packing.
+pub fn top_range(model: &Model, cfg: &TopRangeConfig) -> Result<TopRange, RangeError> {
+    let (w_top, m_max) = match model.target() {
+        Target::TopTemperature { w_top, m_max } => (w_top, m_max),
+        Target::Holdup(m_t) => return Err(RangeError::NeedsTopTemperature { m_t }),
+    };
+    cfg.validate()?;
+    let phi0 = model.scene().flow.phi_deg;
+    let model_err = |source| RangeError::Model {
+        phi_deg: phi0,
+        source,
+    };
+    let flows = model.solve().map_err(model_err)?.solutions;
+    let mut branch_cfg = cfg.branch;
+    branch_cfg.m_range.1 = m_max.max(branch_cfg.m_range.0 * 2.0);
+    let (m_lo, m_hi) = branch_cfg.m_range;
+    let branch_err = |source| RangeError::Branch {
+        start_deg: phi0,
+        source: Box::new(source),
+    };
+    let mut traced: Vec<Vec<PhiPoint>> = Vec::new();
+    let mut folds = Vec::new();
+    let mut ends: Vec<(PhiPoint, TopRangeEnd)> = Vec::new();
+    let mut evaluations = 0;
+    for flow in &flows {
+        let m = flow.scalars.m_t;
+        let on_traced = traced.iter().any(|pts| {
+            pts.windows(2).any(|w| {
+                let (a, b) = (w[0], w[1]);
+                (a.phi_deg - phi0) * (b.phi_deg - phi0) <= 0.0 && a.phi_deg != b.phi_deg && {
+                    let t = (phi0 - a.phi_deg) / (b.phi_deg - a.phi_deg);
+                    let lm = a.m.ln() + t * (b.m.ln() - a.m.ln());
+                    (lm - m.ln()).abs() < cfg.same_flow_rel.max((b.m / a.m).ln().abs())
+                }
+            })
+        });
+        if on_traced {
+            continue;
+        }
+        let (b, two) = trace_phi_branch(model.scene(), w_top, (m, phi0), &branch_cfg).map_err(branch_err)?;
+        evaluations += b.evaluations;
+        folds.extend(b.folds.iter().copied());
+        // The two ends of the family in order of travel: the first and last points.
+        if let (Some(&first), Some(&last)) = (b.points.first(), b.points.last()) {
+            for (end, pt, next) in [
+                (&two[0], first, b.points.get(1)),
+                (&two[1], last, b.points.iter().rev().nth(1)),
+            ] {
+                let step = match (end, stalled(&b.points, pt, cfg.stall_points)) {
+                    (BranchEnd::MaxPoints, Some(span)) => span,
+                    _ => next.map_or(0.0, |q| (q.phi_deg - pt.phi_deg).abs()),
+                };
+                let kind = match *end {
+                    // x is the hold-up of the point outside the box.
+                    BranchEnd::LeftBox { x, .. } if x <= m_lo => EndKind::Vanishing,
+                    BranchEnd::LeftBox { x, .. } if x >= m_hi => EndKind::HoldupLimit,
+                    BranchEnd::LeftBox { .. } => EndKind::GridEnd,
+                    BranchEnd::ResidualFailed {
+                        error: Some(InclineError::ReachedPacking { .. }),
+                        ..
+                    } => EndKind::Packed,
+                    // A closed family has no ends: its extremes of φ are folds.
+                    BranchEnd::Closed => continue,
+                    // The point budget ran out with φ stalled: the family approaches an
+                    // asymptote in φ (the base deepens without bound, the hold-up saturates).
+                    BranchEnd::MaxPoints if stalled(&b.points, pt, cfg.stall_points).is_some() => {
+                        EndKind::Asymptote
+                    }
+                    ref other => {
+                        return Err(branch_err(crate::branch::end_error(
+                            other.clone(),
+                            ("m", "phi_deg"),
+                            b.points.len(),
+                            "an end of the range",
+                        )));
+                    }
+                };
+                ends.push((
+                    pt,
+                    TopRangeEnd {
+                        phi_deg: pt.phi_deg,
+                        kind,
+                        tolerance_deg: step,
+                        m: pt.m,
+                    },
+                ));
+            }
+        }
+        traced.push(b.points);
+    }
+    let all = traced.iter().flatten();
+    let lowest = all.clone().min_by(|a, b| a.phi_deg.total_cmp(&b.phi_deg));
+    let highest = all.max_by(|a, b| a.phi_deg.total_cmp(&b.phi_deg));
+    let (Some(&lowest), Some(&highest)) = (lowest, highest) else {
+        return Err(model_err(InclineError::Indeterminate));
+    };
+    let tol = |phi: f64| branch_cfg.continuation.corrector.x_tol * phi.abs().max(1.0);
+    // An extreme of φ at a family's end is that end; elsewhere it is a fold.
+    let end_at = |pt: PhiPoint| -> TopRangeEnd {
+        if let Some((_, e)) = ends.iter().find(|(p, _)| *p == pt) {
+            return *e;
+        }
+        let fold = folds.iter().min_by(|a, b| {
+            (a.phi_deg - pt.phi_deg)
+                .abs()
+                .total_cmp(&(b.phi_deg - pt.phi_deg).abs())
+        });
+        match fold {
+            Some(f) => TopRangeEnd {
+                phi_deg: f.phi_deg,
+                kind: EndKind::Fold,
+                tolerance_deg: tol(f.phi_deg),
+                m: f.m,
+            },
+            None => TopRangeEnd {
+                phi_deg: pt.phi_deg,
+                kind: EndKind::Fold,
+                tolerance_deg: tol(pt.phi_deg),
+                m: pt.m,
+            },
+        }
+    };
+    Ok(TopRange {
+        lo: end_at(lowest),
+        hi: end_at(highest),
+        folds,
+        start: (phi0, flows.len()),
+        families: traced.len(),
+        evaluations,
+    })
 }

@@ -206,3 +206,37 @@ fn range_errors_are_typed() {
         Err(RangeError::NotUnique { flows: 3, .. })
     ));
 }
+
+#[test]
+fn the_range_at_a_fixed_warm_w_top_ends_where_the_flow_vanishes_and_at_its_asymptote() {
+    use incline::range::{TopRangeConfig, top_range};
+    // w_top = 0.3 at theta = pi/6 (the Fig 4.6 sweep scene): not a cold scene, so the family
+    // of bases has no dense fold; it thins to nothing below and saturates above.
+    let (_, scene) = catalogue::examples()
+        .into_iter()
+        .find(|(n, _)| *n == "fig4_06_incline_range_theta")
+        .unwrap();
+    let model = Model::new(&scene).unwrap();
+    let r = top_range(&model, &TopRangeConfig::default()).unwrap();
+    eprintln!("{r:?}");
+    assert_eq!(r.lo.kind, EndKind::Vanishing, "{r:?}");
+    assert_eq!(r.hi.kind, EndKind::Asymptote, "{r:?}");
+    assert!(r.lo.m < 1e-8 && r.hi.m > 10.0, "{r:?}");
+    // Against the physics, by independent solves 0.01 deg inside and outside each end (a
+    // hundred times the located tolerance): flows inside, none outside.
+    for (phi, inside) in [
+        (r.lo.phi_deg + 0.01, true),
+        (r.lo.phi_deg - 0.01, false),
+        (r.hi.phi_deg - 0.01, true),
+        (r.hi.phi_deg + 0.01, false),
+    ] {
+        assert!(r.lo.tolerance_deg < 1e-4 && r.hi.tolerance_deg < 1e-4, "{r:?}");
+        assert_eq!(has_flow(&model, phi), inside, "phi = {phi}: {r:?}");
+    }
+    // A hold-up scene is refused by name.
+    let holdup = Model::new(&catalogue::fig4_9_three_flows()).unwrap();
+    assert!(matches!(
+        top_range(&holdup, &TopRangeConfig::default()),
+        Err(RangeError::NeedsTopTemperature { .. })
+    ));
+}
