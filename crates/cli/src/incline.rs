@@ -176,8 +176,12 @@ pub struct RunReport {
 /// # Errors
 /// The model and solver errors as [`CliError`]s; no steady flow is [`CliError::NoSolution`]
 /// with the range searched and, on an incline, the steady range in φ around the scene's.
+///
+/// A solve that runs longer than [`PROGRESS_INTERVAL`] prints a progress line to stderr every
+/// [`PROGRESS_INTERVAL`] (terminal or not: a log of a long run shows it is alive), with the
+/// time and evaluations spent against `solver.budget`.
 pub fn run_scene(scene: &Scene) -> Result<RunReport, CliError> {
-    let model = Model::new(scene)?;
+    let model = Model::new(scene)?.with_progress(std::sync::Arc::new(print_progress), PROGRESS_INTERVAL);
     match model.solve() {
         Ok(flows) => report(scene, &flows),
         Err(e) => {
@@ -189,6 +193,21 @@ pub fn run_scene(scene: &Scene) -> Result<RunReport, CliError> {
             Err(err)
         }
     }
+}
+
+/// The least time between two progress lines of a long run (and before the first).
+pub const PROGRESS_INTERVAL: std::time::Duration = std::time::Duration::from_secs(2);
+
+/// One progress line of a long solve on stderr.
+fn print_progress(p: &incline::ProgressReport) {
+    eprintln!(
+        "granbc: still solving after {:.1} s (solver.budget.seconds = {}): {:.3e} of {:.3e} right-hand-side evaluations (solver.budget.evaluations), integrating at depth {:.6}",
+        p.elapsed.as_secs_f64(),
+        p.max_seconds,
+        p.evaluations as f64,
+        p.max_evaluations as f64,
+        p.depth
+    );
 }
 
 /// What a user can do when a scene has no steady flow in the range searched: on an incline,

@@ -181,6 +181,19 @@ pub enum InclineError {
     /// The global energy balance of a root could not be evaluated.
     #[error("energy balance not evaluable: {0}")]
     EnergyNotEvaluable(Box<InclineError>),
+    /// A solve spent its run budget (`solver.budget.evaluations` or `solver.budget.seconds`)
+    /// before it ended: a numerical failure, not "no flow".
+    #[error(
+        "run budget exhausted: {spent} of {limit} allowed by {key} (raise {key}, or use cheaper settings: a larger solver.ode.step, looser tolerances, a narrower w_top range)"
+    )]
+    BudgetExhausted {
+        /// The budget setting (`solver.budget.evaluations` or `solver.budget.seconds`).
+        key: &'static str,
+        /// What was spent (evaluations, or seconds).
+        spent: f64,
+        /// The limit.
+        limit: f64,
+    },
     /// An integration or root-finding failure; the inner error carries the system's error.
     #[error("solver: {0}")]
     Solver(#[source] Box<SolveError<InclineError>>),

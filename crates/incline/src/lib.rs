@@ -37,7 +37,7 @@ pub mod scene;
 pub mod solution;
 
 pub use error::InclineError;
-pub use model::{BaseState, Model, Shot, SolverRecord, StopReason};
+pub use model::{BaseState, Model, Progress, ProgressReport, Shot, SolverRecord, StopReason};
 pub use scene::Scene;
 pub use solution::{Profiles, RootMethod, RootRecord, Scalars, Solution, SteadyFlows};
 

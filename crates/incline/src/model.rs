@@ -42,6 +42,11 @@ use solve::ode::{Method, OdeConfig, OdeSystem, Trajectory, integrate, integrate_
 use solve::root::{RootConfig, ScanConfig};
 use solve::shooting::{Ladder, ShootingConfig};
 
+use std::cell::Cell;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicU8, AtomicU64, Ordering};
+use std::time::{Duration, Instant};
+
 use crate::InclineError;
 use crate::scene::{Scene, Target};
 
@@ -80,6 +85,8 @@ pub struct SolverRecord {
     pub nu_top: f64,
     /// Mass fraction defining β.
     pub mass_fraction: f64,
+    /// The run budget of each solve (`solver.budget`).
+    pub budget: crate::scene::Budget,
 }
 
 /// A scene assembled and validated: closure, restitution, boundary and solver settings.
@@ -100,6 +107,182 @@ pub struct Model {
     pub(crate) record: SolverRecord,
     /// The settings of `solve::shooting` for the w_top search (from `record`).
     pub(crate) shooting: ShootingConfig,
+    /// The progress hook of long solves ([`Model::with_progress`]).
+    pub(crate) progress: Option<ProgressHook>,
+}
+
+/// What a progress hook ([`Model::with_progress`]) is told about a running solve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ProgressReport {
+    /// Right-hand-side evaluations of the column ODE so far in this solve, all threads (counted
+    /// in chunks of [`METER_CHUNK`]).
+    pub evaluations: u64,
+    /// The evaluation budget (`solver.budget.evaluations`).
+    pub max_evaluations: u64,
+    /// Wall-clock time since the solve started.
+    pub elapsed: Duration,
+    /// The wall-clock budget (`solver.budget.seconds`).
+    pub max_seconds: f64,
+    /// Depth below the free surface of the integration that reported (in σ).
+    pub depth: f64,
+}
+
+/// A progress hook: called from the solver's threads (at most once per interval, see
+/// [`Model::with_progress`]) while a solve runs. Any `Fn(&ProgressReport) + Send + Sync` is one.
+pub trait Progress: Send + Sync {
+    /// One report.
+    fn report(&self, report: &ProgressReport);
+}
+
+impl<F: Fn(&ProgressReport) + Send + Sync> Progress for F {
+    fn report(&self, report: &ProgressReport) {
+        self(report);
+    }
+}
+
+/// An installed progress hook and the least time between two of its calls.
+#[derive(Clone)]
+pub(crate) struct ProgressHook {
+    hook: Arc<dyn Progress>,
+    interval: Duration,
+}
+
+impl std::fmt::Debug for ProgressHook {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ProgressHook")
+            .field("interval", &self.interval)
+            .finish_non_exhaustive()
+    }
+}
+
+/// Right-hand-side evaluations counted locally by one integration before they are charged to
+/// the solve's budget (one atomic add and one clock read per chunk keep the metering off the
+/// hot path; a budget is therefore exceeded by at most one chunk per thread).
+pub const METER_CHUNK: u32 = 256;
+
+/// The run budget of one solve (`solver.budget`): evaluations and wall clock shared by every
+/// integration of the solve, on every thread, and the progress hook.
+pub(crate) struct Meter<'a> {
+    start: Instant,
+    max_seconds: f64,
+    max_evaluations: u64,
+    spent: AtomicU64,
+    /// 0: within budget; 1: evaluations exhausted; 2: wall clock exhausted.
+    exhausted: AtomicU8,
+    /// Nanoseconds since `start` of the last progress report.
+    last_report: AtomicU64,
+    progress: Option<&'a ProgressHook>,
+}
+
+impl<'a> Meter<'a> {
+    /// A fresh budget for one solve of `model`.
+    pub(crate) fn new(model: &'a Model) -> Self {
+        let b = &model.record.budget;
+        Meter {
+            start: Instant::now(),
+            max_seconds: b.seconds,
+            max_evaluations: b.evaluations,
+            spent: AtomicU64::new(0),
+            exhausted: AtomicU8::new(0),
+            last_report: AtomicU64::new(0),
+            progress: model.progress.as_ref(),
+        }
+    }
+
+    /// Charges `n` evaluations made at depth `z`; the budget error once either limit is passed
+    /// (and at every later charge: an exhausted budget stays exhausted).
+    #[cold]
+    fn charge(&self, n: u32, z: f64) -> Result<(), InclineError> {
+        let spent = self.spent.fetch_add(u64::from(n), Ordering::Relaxed) + u64::from(n);
+        let elapsed = self.start.elapsed();
+        if spent > self.max_evaluations {
+            let _ = self
+                .exhausted
+                .compare_exchange(0, 1, Ordering::Relaxed, Ordering::Relaxed);
+        } else if elapsed.as_secs_f64() > self.max_seconds {
+            let _ = self
+                .exhausted
+                .compare_exchange(0, 2, Ordering::Relaxed, Ordering::Relaxed);
+        }
+        if let Some(e) = self.error() {
+            return Err(e);
+        }
+        if let Some(p) = self.progress {
+            let now = elapsed.as_nanos() as u64;
+            let last = self.last_report.load(Ordering::Relaxed);
+            let due = now.saturating_sub(last) >= p.interval.as_nanos() as u64;
+            // One thread wins each interval.
+            if due
+                && self
+                    .last_report
+                    .compare_exchange(last, now.max(1), Ordering::Relaxed, Ordering::Relaxed)
+                    .is_ok()
+            {
+                p.hook.report(&ProgressReport {
+                    evaluations: spent,
+                    max_evaluations: self.max_evaluations,
+                    elapsed,
+                    max_seconds: self.max_seconds,
+                    depth: z,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// The budget error if the budget is exhausted ([`InclineError::BudgetExhausted`]).
+    pub(crate) fn error(&self) -> Option<InclineError> {
+        match self.exhausted.load(Ordering::Relaxed) {
+            1 => Some(InclineError::BudgetExhausted {
+                key: "solver.budget.evaluations",
+                spent: self.spent.load(Ordering::Relaxed) as f64,
+                limit: self.max_evaluations as f64,
+            }),
+            2 => Some(InclineError::BudgetExhausted {
+                key: "solver.budget.seconds",
+                spent: self.start.elapsed().as_secs_f64(),
+                limit: self.max_seconds,
+            }),
+            _ => None,
+        }
+    }
+
+    /// `Err` with the budget error if the budget is exhausted, else `result` (a failure caused
+    /// by the budget is reported as the budget, not as what it broke).
+    pub(crate) fn check<T>(&self, result: Result<T, InclineError>) -> Result<T, InclineError> {
+        match self.error() {
+            Some(e) => Err(e),
+            None => result,
+        }
+    }
+}
+
+/// The local evaluation counter of one integration ([`METER_CHUNK`]).
+pub(crate) struct Tally<'a> {
+    meter: &'a Meter<'a>,
+    count: Cell<u32>,
+}
+
+impl<'a> Tally<'a> {
+    pub(crate) fn new(meter: &'a Meter<'a>) -> Self {
+        Tally {
+            meter,
+            count: Cell::new(0),
+        }
+    }
+
+    /// Counts one evaluation at depth `z`, charging the meter every [`METER_CHUNK`].
+    #[inline(always)]
+    fn tick(&self, z: f64) -> Result<(), InclineError> {
+        let n = self.count.get() + 1;
+        if n >= METER_CHUNK {
+            self.count.set(0);
+            self.meter.charge(n, z)
+        } else {
+            self.count.set(n);
+            Ok(())
+        }
+    }
 }
 
 /// The state at the base of one shot and the base conditions evaluated there.
@@ -160,6 +343,7 @@ pub const DILUTION_FACTOR: f64 = 1e-3;
 pub(crate) struct Column<'a> {
     pub model: &'a Model,
     pub target_mass: f64,
+    pub tally: Tally<'a>,
 }
 
 impl Model {
@@ -239,8 +423,10 @@ impl Model {
                 energy_tolerance: s.checks.energy_tolerance,
                 nu_top: scene.flow.nu_top,
                 mass_fraction: scene.flow.mass_fraction,
+                budget: s.budget.budget(),
             },
             shooting,
+            progress: None,
         })
     }
 
@@ -274,6 +460,17 @@ impl Model {
         m.scene.flow.w_top = None;
         m.target = Target::Holdup(m_t);
         Ok(m)
+    }
+
+    /// The same model with a progress hook: every solve ([`Model::solve`],
+    /// [`Model::solve_near`], and each single shot or residual) calls `hook` from its threads
+    /// at most once per `interval` (the CLI uses 0.5 s) while it integrates, with the
+    /// evaluations spent, the time elapsed and the depth reached (checked every
+    /// [`METER_CHUNK`] right-hand-side evaluations). `Duration::ZERO` reports every chunk.
+    #[must_use]
+    pub fn with_progress(mut self, hook: Arc<dyn Progress>, interval: Duration) -> Model {
+        self.progress = Some(ProgressHook { hook, interval });
+        self
     }
 
     /// The scene this model was built from.
@@ -364,10 +561,23 @@ impl Model {
     ///
     /// # Errors
     /// Closure and solver errors.
+    /// One call is one run: its budget is `solver.budget`.
     pub fn shoot_to_mass(&self, w_top: f64, mass: f64) -> Result<Shot, InclineError> {
+        let meter = Meter::new(self);
+        meter.check(self.shoot_to_mass_metered(w_top, mass, &meter))
+    }
+
+    /// [`Self::shoot_to_mass`] charged to `meter`.
+    pub(crate) fn shoot_to_mass_metered(
+        &self,
+        w_top: f64,
+        mass: f64,
+        meter: &Meter<'_>,
+    ) -> Result<Shot, InclineError> {
         let col = Column {
             model: self,
             target_mass: mass,
+            tally: Tally::new(meter),
         };
         let ode = self.record.ode;
         let (trajectory, stop) = self.shoot_system(&col, self.top_state(w_top), w_top, mass, &ode, true)?;
@@ -435,7 +645,8 @@ impl Model {
     /// # Errors
     /// As [`Self::residual_for_holdup`].
     pub fn holdup_residual(&self, w_top: f64, m_t: f64) -> Result<f64, InclineError> {
-        self.core_residual(w_top, m_t, &self.record.ode, &self.boundary)
+        let meter = Meter::new(self);
+        meter.check(self.core_residual(w_top, m_t, &self.record.ode, &self.boundary, &meter))
     }
 
     /// The core residual as the scan of [`Model::solve`] evaluates it: at the scan's ODE
@@ -446,19 +657,23 @@ impl Model {
     /// # Errors
     /// As [`Self::residual_for_holdup`].
     pub fn scan_residual(&self, w_top: f64, m_t: f64) -> Result<f64, InclineError> {
-        self.core_residual(w_top, m_t, &self.record.scan_ode, &self.scan_boundary)
+        let meter = Meter::new(self);
+        meter.check(self.core_residual(w_top, m_t, &self.record.scan_ode, &self.scan_boundary, &meter))
     }
 
+    /// The core residual at the given ODE settings and boundary, charged to `meter`.
     pub(crate) fn core_residual(
         &self,
         w_top: f64,
         m_t: f64,
         ode: &OdeConfig,
         boundary: &BumpyBoundary,
+        meter: &Meter<'_>,
     ) -> Result<f64, InclineError> {
         let core = Core {
             model: self,
             target_mass: m_t,
+            tally: Tally::new(meter),
         };
         let full = self.top_state(w_top);
         let y0 = [full[0], full[1], full[2], full[3]];
@@ -557,7 +772,18 @@ impl Model {
     /// [`InclineError::ReachedPacking`] if the column reaches the packing guard before m_t;
     /// integration, closure and boundary errors.
     pub fn residual_for_holdup(&self, w_top: f64, m_t: f64) -> Result<(Shot, BaseState), InclineError> {
-        let shot = self.shoot_to_mass(w_top, m_t)?;
+        let meter = Meter::new(self);
+        meter.check(self.residual_for_holdup_metered(w_top, m_t, &meter))
+    }
+
+    /// [`Self::residual_for_holdup`] charged to `meter`.
+    pub(crate) fn residual_for_holdup_metered(
+        &self,
+        w_top: f64,
+        m_t: f64,
+        meter: &Meter<'_>,
+    ) -> Result<(Shot, BaseState), InclineError> {
+        let shot = self.shoot_to_mass_metered(w_top, m_t, meter)?;
         let (z, y) = self.target_end(&shot.trajectory, shot.stop, m_t)?;
         let base = self.base_state(z, &y)?;
         Ok((shot, base))
@@ -591,6 +817,7 @@ impl Model {
 pub(crate) struct Core<'a> {
     pub model: &'a Model,
     pub target_mass: f64,
+    pub tally: Tally<'a>,
 }
 
 /// The closure at the state's ν (from its logit), with ν, ν_m − ν and w. Inlined into each
@@ -630,12 +857,32 @@ fn core_derivatives(m: &Model, (nu, gap, h): (f64, f64, f64), dnu_dy: f64, dh_dy
     [dx, -h, -dh_dy, nu]
 }
 
+/// The absolute-tolerance scales of the core components (logit ν, ln w, H, m): the hold-up
+/// integral m runs from 0 to the target, so its absolute tolerance scales with
+/// min(1, target) (at m_t = 1e-3 an unscaled atol = rtol let the default preset's w_top err by
+/// 6.7e-7, issue 9); the logit of ν and ln w are controlled absolutely (an absolute error in
+/// them is a relative one in ν, w), as is H.
+#[inline]
+fn core_atol_scales(target_mass: f64) -> [f64; 4] {
+    let m = if target_mass.is_finite() && target_mass > 0.0 {
+        target_mass.min(1.0)
+    } else {
+        1.0
+    };
+    [1.0, 1.0, 1.0, m]
+}
+
 impl OdeSystem<4> for Core<'_> {
     type Error = InclineError;
+
+    fn atol_scales(&self) -> [f64; 4] {
+        core_atol_scales(self.target_mass)
+    }
 
     /// ν' and H' only ([`Coefficients::core_slopes`]): the same kernels, hence the same bits,
     /// as the full column's.
     fn rhs(&self, z: f64, y: &[f64; 4]) -> Result<[f64; 4], InclineError> {
+        self.tally.tick(z)?;
         let m = self.model;
         let (co, nu, gap, w) = column_state(m, self.target_mass, z, y)?;
         let s = co.core_slopes(w, y[2], m.cos_phi, m.e, m.tan_phi)?;
@@ -652,7 +899,15 @@ impl OdeSystem<N_STATE> for Column<'_> {
         [1.0, 1.0, 1.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
     }
 
+    /// The core's scales ([`core_atol_scales`]), so that both take the same steps; the
+    /// quadratures (weight 0) take 1.
+    fn atol_scales(&self) -> [f64; N_STATE] {
+        let c = core_atol_scales(self.target_mass);
+        [c[0], c[1], c[2], c[3], 1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+    }
+
     fn rhs(&self, z: f64, y: &[f64; N_STATE]) -> Result<[f64; N_STATE], InclineError> {
+        self.tally.tick(z)?;
         let m = self.model;
         let (co, nu, gap, w) = column_state(m, self.target_mass, z, y)?;
         let slopes = co.column_slopes(w, y[2], m.cos_phi, m.e, m.tan_phi)?;

@@ -122,7 +122,9 @@ fn default_m_max() -> f64 {
     100.0
 }
 
-/// Accuracy preset of the whole solve (ODE, root finder, boundary ξ-rule).
+/// Accuracy preset of the whole solve (ODE, root finder, boundary ξ-rule). Each delivers the
+/// relative accuracy of [`PresetName::stated_accuracy`]: w_top to 1e-4 / 1e-7 / 1e-10 and
+/// β, ṁ to 1e-3 / 1e-6 / 1e-9 (fast / default / accurate).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum PresetName {
@@ -152,6 +154,21 @@ impl PresetName {
             PresetName::Accurate => geometry::quad::Preset::Accurate,
         }
     }
+    /// The relative accuracy each preset delivers for every flow, for hold-ups m_t from 1e-3 to
+    /// 200 wherever flows exist, as (w_top, β and ṁ): fast (1e-4, 1e-3), default (1e-7, 1e-6),
+    /// accurate (1e-10, 1e-9) — 100 and 1000 times the preset's ODE rtol (1e-6 / 1e-9 /
+    /// 1e-12). Measured against the accurate preset at rtol 1e-13 (tables in
+    /// `docs/performance.md`): w_top at most 4.7e-5 / 7.0e-8 / 1.3e-11, β and ṁ at most
+    /// 1.3e-4 / 2.1e-7 / 8e-11, the largest at m_t ≈ 0.01–1, where a local error of rtol per
+    /// step is amplified into w_top and β. Tested in `tests/incline/budget.rs`.
+    pub fn stated_accuracy(self) -> (f64, f64) {
+        match self {
+            PresetName::Fast => (1e-4, 1e-3),
+            PresetName::Default => (1e-7, 1e-6),
+            PresetName::Accurate => (1e-10, 1e-9),
+        }
+    }
+
     /// The name in the scene format: `fast`, `default`, `accurate`.
     pub fn as_str(self) -> &'static str {
         match self {
@@ -213,6 +230,9 @@ pub struct SolverSettings {
     /// The acceptance test of a solution (`solver.checks`).
     #[serde(default)]
     pub checks: CheckSettings,
+    /// The run budget of each solve (`solver.budget`).
+    #[serde(default)]
+    pub budget: BudgetSettings,
 }
 
 impl SolverSettings {
@@ -225,7 +245,69 @@ impl SolverSettings {
         self.ode.validate()?;
         self.root.validate()?;
         self.scan.validate()?;
-        self.checks.validate()
+        self.checks.validate()?;
+        self.budget.validate()
+    }
+}
+
+/// Default `solver.budget.seconds`: ten minutes of wall clock per solve (a default solve takes
+/// about a millisecond; an RK4 solve at h = 0.01 on the full w_top range takes minutes).
+pub const DEFAULT_BUDGET_SECONDS: f64 = 600.0;
+/// Default `solver.budget.evaluations`: 10⁹ right-hand-side evaluations per solve (a default
+/// solve needs about 10⁴; at ~0.1 µs each, 10⁹ are 2–3 minutes on one core).
+pub const DEFAULT_BUDGET_EVALUATIONS: u64 = 1_000_000_000;
+
+/// `[solver.budget]`: what one solve ([`crate::Model::solve`], [`crate::Model::solve_near`],
+/// or one single shot or residual) may spend, over all its integrations and threads. A solve
+/// that exceeds either ends with [`InclineError::BudgetExhausted`] naming the key. The
+/// evaluation budget is deterministic (counted in chunks of [`crate::model::METER_CHUNK`]
+/// per integration); the wall clock is the backstop.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BudgetSettings {
+    /// Wall-clock seconds per solve, [0.1, 1e6] (default [`DEFAULT_BUDGET_SECONDS`]).
+    pub seconds: Option<f64>,
+    /// Right-hand-side evaluations of the column ODE per solve, [1e5, 1e12] (default
+    /// [`DEFAULT_BUDGET_EVALUATIONS`]; a default solve of the examples needs 10⁴–10⁵).
+    pub evaluations: Option<u64>,
+}
+
+/// The run budget of each solve, resolved from [`BudgetSettings`] (recorded in
+/// [`crate::SolverRecord::budget`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Budget {
+    /// Wall-clock seconds per solve.
+    pub seconds: f64,
+    /// Right-hand-side evaluations per solve.
+    pub evaluations: u64,
+}
+
+impl BudgetSettings {
+    /// Checks the overrides given.
+    ///
+    /// # Errors
+    /// [`InclineError::OutOfRange`] naming `solver.budget.<key>` and its range.
+    pub fn validate(&self) -> Result<(), InclineError> {
+        if let Some(t) = self.seconds {
+            check("solver.budget.seconds", t, (0.1..=1e6).contains(&t), "[0.1, 1e6]")?;
+        }
+        if let Some(n) = self.evaluations {
+            check(
+                "solver.budget.evaluations",
+                n as f64,
+                (100_000..=1_000_000_000_000).contains(&n),
+                "[1e5, 1e12]",
+            )?;
+        }
+        Ok(())
+    }
+
+    /// The budget with the defaults filled in.
+    pub fn budget(&self) -> Budget {
+        Budget {
+            seconds: self.seconds.unwrap_or(DEFAULT_BUDGET_SECONDS),
+            evaluations: self.evaluations.unwrap_or(DEFAULT_BUDGET_EVALUATIONS),
+        }
     }
 }
 
@@ -235,9 +317,13 @@ impl SolverSettings {
 pub struct OdeSettings {
     /// Integration method (default: the preset's, Dormand–Prince).
     pub method: Option<MethodName>,
-    /// Relative tolerance (Dormand–Prince), (0, 1).
+    /// Relative tolerance (Dormand–Prince), [1e-16, 1e-4]: the range in which the example
+    /// scenes still solve (at 1e-3 the Fig. 4.2 bed's root fails its energy balance; 1e-16 is
+    /// about the rounding of the state).
     pub rtol: Option<f64>,
-    /// Absolute tolerance (Dormand–Prince), (0, 1); default: `rtol` (see [`Self::config`]).
+    /// Absolute tolerance (Dormand–Prince), [1e-100, 1e-3]; default: `rtol` (see
+    /// [`Self::config`]). Below about 1e-200 the error scale of the components that start at 0
+    /// (H and the hold-up) underflows and every solve fails; above 1e-3 nothing is controlled.
     pub atol: Option<f64>,
     /// Step in Y (RK4), (0, 10].
     pub step: Option<f64>,
@@ -255,10 +341,15 @@ impl OdeSettings {
     /// [`InclineError::OutOfRange`] naming `solver.ode.<key>` and its range.
     pub fn validate(&self) -> Result<(), InclineError> {
         if let Some(r) = self.rtol {
-            check("solver.ode.rtol", r, r > 0.0 && r < 1.0, "(0, 1)")?;
+            check("solver.ode.rtol", r, (1e-16..=1e-4).contains(&r), "[1e-16, 1e-4]")?;
         }
         if let Some(a) = self.atol {
-            check("solver.ode.atol", a, a > 0.0 && a < 1.0, "(0, 1)")?;
+            check(
+                "solver.ode.atol",
+                a,
+                (1e-100..=1e-3).contains(&a),
+                "[1e-100, 1e-3]",
+            )?;
         }
         if let Some(h) = self.step {
             check("solver.ode.step", h, h > 0.0 && h <= 10.0, "(0, 10]")?;
@@ -311,7 +402,8 @@ impl OdeSettings {
                     // and grow to O(1) or more: an absolute tolerance equal to rtol controls
                     // them relative to their eventual size, not to their tiny values near the
                     // free surface (1.7x fewer steps at the same accuracy of β, ṁ, w_top:
-                    // docs/performance.md).
+                    // docs/performance.md). The hold-up integral's atol is scaled by
+                    // min(1, m_t) in the column itself (`OdeSystem::atol_scales`).
                     atol: self.atol.unwrap_or(rtol),
                     initial_step,
                     max_steps,

@@ -8,7 +8,7 @@ use solve::root::find_root;
 use solve::shooting::{self, Fidelity, Found, NearFailure, Rejected, Rejection, Shooting};
 
 use crate::InclineError;
-use crate::model::{BaseState, Model, N_STATE, Shot, SolverRecord};
+use crate::model::{BaseState, Meter, Model, N_STATE, Shot, SolverRecord};
 use crate::scene::Target;
 
 /// The scalars of one steady solution.
@@ -254,6 +254,8 @@ fn in_pool<R: Send>(f: impl FnOnce() -> R + Send) -> R {
 struct HoldupShooting<'a> {
     model: &'a Model,
     m_t: f64,
+    /// The solve's run budget, charged by every shot.
+    meter: &'a Meter<'a>,
 }
 
 impl Shooting for HoldupShooting<'_> {
@@ -263,7 +265,7 @@ impl Shooting for HoldupShooting<'_> {
     fn value(&self, w: f64, fidelity: Fidelity) -> Result<f64, InclineError> {
         let m = self.model;
         match fidelity {
-            Fidelity::Scan => m.scan_residual(w, self.m_t),
+            Fidelity::Scan => m.core_residual(w, self.m_t, &m.record.scan_ode, &m.scan_boundary, self.meter),
             Fidelity::Intermediate(rtol) => {
                 let ode = match m.record.ode.method {
                     Method::DormandPrince {
@@ -280,14 +282,14 @@ impl Shooting for HoldupShooting<'_> {
                     },
                     Method::Rk4 { .. } => m.record.ode,
                 };
-                m.core_residual(w, self.m_t, &ode, &m.scan_boundary)
+                m.core_residual(w, self.m_t, &ode, &m.scan_boundary, self.meter)
             }
-            Fidelity::Full => m.holdup_residual(w, self.m_t),
+            Fidelity::Full => m.core_residual(w, self.m_t, &m.record.ode, &m.boundary, self.meter),
         }
     }
 
     fn shot(&self, w: f64) -> Result<(f64, (Shot, BaseState)), InclineError> {
-        let (shot, base) = self.model.residual_for_holdup(w, self.m_t)?;
+        let (shot, base) = self.model.residual_for_holdup_metered(w, self.m_t, self.meter)?;
         Ok((base.residual, (shot, base)))
     }
 
@@ -295,12 +297,18 @@ impl Shooting for HoldupShooting<'_> {
         let m = self.model;
         let retry = m.record.scan_ode != m.record.ode;
         ws.par_iter()
-            .map(|&w| match m.scan_residual(w, self.m_t) {
+            .map(|&w| match self.value(w, Fidelity::Scan) {
                 // A column that runs out of mass is a physical outcome; any other failure at
                 // the scan's loose tolerances (a step past the packing guard, an overflow) is
                 // retried at the preset's.
-                Err(e) if retry && !matches!(e, InclineError::HoldupNotReached { .. }) => {
-                    m.holdup_residual(w, self.m_t)
+                Err(e)
+                    if retry
+                        && !matches!(
+                            e,
+                            InclineError::HoldupNotReached { .. } | InclineError::BudgetExhausted { .. }
+                        ) =>
+                {
+                    self.value(w, Fidelity::Full)
                 }
                 r => r,
             })
@@ -336,15 +344,25 @@ impl Model {
     /// [`InclineError::NoSteadyState`] (with the range searched) or [`InclineError::NoBase`]
     /// when there is none; [`InclineError::Indeterminate`] when the residual vanishes
     /// identically.
+    ///
+    /// Every solve has the run budget `solver.budget` ([`InclineError::BudgetExhausted`]).
     pub fn solve(&self) -> Result<SteadyFlows, InclineError> {
-        in_pool(|| match self.target {
-            Target::Holdup(m_t) => self.solve_holdup(m_t),
-            Target::TopTemperature { w_top, m_max } => self.solve_top(w_top, m_max),
+        in_pool(|| {
+            let meter = Meter::new(self);
+            // Whatever failed once the budget ran out, the budget is the reason.
+            meter.check(match self.target {
+                Target::Holdup(m_t) => self.solve_holdup(m_t, &meter),
+                Target::TopTemperature { w_top, m_max } => self.solve_top(w_top, m_max, &meter),
+            })
         })
     }
 
-    fn solve_holdup(&self, m_t: f64) -> Result<SteadyFlows, InclineError> {
-        let problem = HoldupShooting { model: self, m_t };
+    fn solve_holdup(&self, m_t: f64, meter: &Meter<'_>) -> Result<SteadyFlows, InclineError> {
+        let problem = HoldupShooting {
+            model: self,
+            m_t,
+            meter,
+        };
         let mut kept = 0;
         let roots = shooting::all_roots(&problem, &self.shooting, |found| {
             let sol = self.accept(self.found_solution(found)?)?;
@@ -421,10 +439,13 @@ impl Model {
     /// [`InclineError::Rejected`] when the root found there fails a check (the reason is
     /// given).
     pub fn solve_near(&self, w_guess: f64) -> Result<Solution, InclineError> {
-        in_pool(|| self.solve_near_in_pool(w_guess))
+        in_pool(|| {
+            let meter = Meter::new(self);
+            meter.check(self.solve_near_in_pool(w_guess, &meter))
+        })
     }
 
-    fn solve_near_in_pool(&self, w_guess: f64) -> Result<Solution, InclineError> {
+    fn solve_near_in_pool(&self, w_guess: f64, meter: &Meter<'_>) -> Result<Solution, InclineError> {
         let m_t = match self.target {
             Target::Holdup(m_t) => m_t,
             Target::TopTemperature { w_top, .. } => {
@@ -443,7 +464,11 @@ impl Model {
                 range: "[solver.scan.w_top_min, solver.scan.w_top_max]",
             });
         }
-        let problem = HoldupShooting { model: self, m_t };
+        let problem = HoldupShooting {
+            model: self,
+            m_t,
+            meter,
+        };
         let rejected = |reason| InclineError::Rejected {
             w_top: w_guess,
             reason: Box::new(reason),
@@ -467,8 +492,8 @@ impl Model {
         Ok(Solution { label: 1, ..sol })
     }
 
-    fn solve_top(&self, w_top: f64, m_max: f64) -> Result<SteadyFlows, InclineError> {
-        let shot = self.shoot_to_mass(w_top, m_max)?;
+    fn solve_top(&self, w_top: f64, m_max: f64, meter: &Meter<'_>) -> Result<SteadyFlows, InclineError> {
+        let shot = self.shoot_to_mass_metered(w_top, m_max, meter)?;
         let traj = &shot.trajectory;
         let mut samples: Vec<(f64, Option<f64>)> = Vec::with_capacity(traj.xs.len());
         for (z, y) in traj.xs.iter().zip(&traj.ys) {

@@ -23,6 +23,15 @@ pub trait OdeSystem<const N: usize> {
     fn error_weights(&self) -> [f64; N] {
         [1.0; N]
     }
+
+    /// Scale of each component's absolute tolerance: component `i` is controlled to
+    /// `atol·s_i + rtol·|y_i|`, each `s_i` finite and > 0 (else every scale is taken as 1). A
+    /// component whose values are all O(s) (a hold-up integral that ends at a small target)
+    /// needs `s_i` ≈ s: with 1, `atol` would let its relative error grow as `atol/s`.
+    /// Default: 1 for every component.
+    fn atol_scales(&self) -> [f64; N] {
+        [1.0; N]
+    }
 }
 
 /// An event function g(x, y): the integration stops where it crosses zero.
@@ -32,8 +41,8 @@ pub type Event<'a, const N: usize> = &'a dyn Fn(f64, &[f64; N]) -> f64;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Method {
     /// Adaptive Dormand–Prince 5(4) \[1\] with dense output. A step is accepted when the RMS
-    /// over components of `err_i / (atol + rtol·max(|y_i|, |y_i'|))` (weighted by
-    /// [`OdeSystem::error_weights`]) is ≤ 1, where `err_i` is
+    /// over components of `err_i / (atol·s_i + rtol·max(|y_i|, |y_i'|))` (weighted by
+    /// [`OdeSystem::error_weights`], `s_i` from [`OdeSystem::atol_scales`]) is ≤ 1, where `err_i` is
     /// the embedded 4th-order local-error estimate (the 5th-order solution is propagated).
     DormandPrince {
         /// Relative tolerance, in [0, 1].
@@ -280,6 +289,17 @@ pub(crate) fn step_factor(err: f64, exponent: f64, fac_max: f64) -> f64 {
     }
 }
 
+/// The absolute tolerance of each component, `atol·s_i` with the scales of `system`
+/// ([`OdeSystem::atol_scales`]; all 1 if any is not finite and > 0).
+fn atols<const N: usize, S: OdeSystem<N>>(system: &S, atol: f64) -> [f64; N] {
+    let s = system.atol_scales();
+    if s.iter().all(|v| v.is_finite() && *v > 0.0) {
+        s.map(|v| atol * v)
+    } else {
+        [atol; N]
+    }
+}
+
 /// The error weights of `system` and their sum; all 1 (sum N) if they are invalid.
 fn weights<const N: usize, S: OdeSystem<N>>(system: &S) -> ([f64; N], f64) {
     let w = system.error_weights();
@@ -478,7 +498,8 @@ impl<const N: usize, S: OdeSystem<N>> Ctx<'_, N, S> {
                 ((0..N).map(|j| wt[j] * v(j) * v(j)).sum::<f64>() / wsum).sqrt()
             }
         };
-        let sk = |j: usize| atol + rtol * y0[j].abs();
+        let at = atols(self.system, atol);
+        let sk = |j: usize| at[j] + rtol * y0[j].abs();
         let d0 = rms(&|j| y0[j] / sk(j));
         let d1 = rms(&|j| f0[j] / sk(j));
         let h0 = if d0 < 1e-10 || d1 < 1e-10 {
@@ -532,6 +553,7 @@ impl<const N: usize, S: OdeSystem<N>> Ctx<'_, N, S> {
         } * dir;
         let (mut x, mut y) = (x0, y0);
         let (wt, wsum) = weights(self.system);
+        let at = atols(self.system, atol);
         let mut g_prev = self.g(x0, &y0)?;
         let (mut steps, mut rejected) = (0usize, 0usize);
         let mut err_sum = 0.0;
@@ -563,7 +585,7 @@ impl<const N: usize, S: OdeSystem<N>> Ctx<'_, N, S> {
             } else {
                 ((0..N)
                     .map(|j| {
-                        let sc = atol + rtol * y[j].abs().max(y5[j].abs());
+                        let sc = at[j] + rtol * y[j].abs().max(y5[j].abs());
                         wt[j] * (est[j] / sc).powi(2)
                     })
                     .sum::<f64>()

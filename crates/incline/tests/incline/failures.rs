@@ -24,14 +24,22 @@ fn an_exhausted_step_budget_is_named() {
 }
 
 #[test]
-fn an_underflowing_step_is_named() {
+fn an_atol_that_underflows_every_step_is_refused() {
+    // atol = 1e-300 made every step underflow (issue 9); it is now outside the accepted range
+    // (tests/incline/budget.rs checks that the ends of the range solve).
     let mut s = catalogue::fig4_9_three_flows();
     s.solver.ode.atol = Some(1e-300);
-    let e = Model::new(&s).unwrap().solve().unwrap_err();
-    let msg = e.to_string();
-    assert!(msg.contains("step size") && msg.contains("too small"), "{msg}");
-    assert!(!msg.contains("never reached the hold-up"), "{msg}");
-    assert!(!e.is_no_flow(), "an underflowing step is not the physics: {msg}");
+    let e = Model::new(&s).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            InclineError::OutOfRange {
+                key: "solver.ode.atol",
+                ..
+            }
+        ),
+        "{e}"
+    );
 }
 
 #[test]

@@ -74,22 +74,22 @@ fn solver_groups_name_their_keys_and_ranges() {
     let cases: Vec<(&str, &str, Edit)> = vec![
         (
             "solver.ode.rtol",
-            "(0, 1)",
+            "[1e-16, 1e-4]",
             Box::new(|s| s.solver.ode.rtol = Some(1.0)),
         ),
         (
             "solver.ode.rtol",
-            "(0, 1)",
+            "[1e-16, 1e-4]",
             Box::new(|s| s.solver.ode.rtol = Some(f64::NAN)),
         ),
         (
             "solver.ode.atol",
-            "(0, 1)",
+            "[1e-100, 1e-3]",
             Box::new(|s| s.solver.ode.atol = Some(0.0)),
         ),
         (
             "solver.ode.atol",
-            "(0, 1)",
+            "[1e-100, 1e-3]",
             Box::new(|s| s.solver.ode.atol = Some(1.0)),
         ),
         (
