@@ -240,7 +240,8 @@ impl<'a> Meter<'a> {
             }),
             2 => Some(InclineError::BudgetExhausted {
                 key: "solver.budget.seconds",
-                spent: self.start.elapsed().as_secs_f64(),
+                // To the millisecond: the message is read by a person.
+                spent: (self.start.elapsed().as_secs_f64() * 1e3).round() / 1e3,
                 limit: self.max_seconds,
             }),
             _ => None,

@@ -325,9 +325,12 @@ pub struct OdeSettings {
     /// [`Self::config`]). Below about 1e-200 the error scale of the components that start at 0
     /// (H and the hold-up) underflows and every solve fails; above 1e-3 nothing is controlled.
     pub atol: Option<f64>,
-    /// Step in Y (RK4), (0, 10].
+    /// Step in Y (RK4), [1e-4, 0.1]: at 0.3 the Fig. 4.9 incline loses one of its three flows
+    /// and at 1 the Fig. 4.2 bed's root fails its energy balance; below 1e-4 a shot needs more
+    /// than the default 10⁷ steps and a solve more than the default budget.
     pub step: Option<f64>,
-    /// Step budget per integration, [10, 1e8].
+    /// Step budget per integration, [1000, 1e8]: at 500 the accurate preset cannot reach the
+    /// base of the Fig. 4.2 bed; every solve is bounded by `solver.budget` as well.
     pub max_steps: Option<usize>,
     /// Largest depth integrated, (0, 1e12] (default: from the isothermal scale height, see
     /// [`crate::Model::max_depth`]).
@@ -352,14 +355,14 @@ impl OdeSettings {
             )?;
         }
         if let Some(h) = self.step {
-            check("solver.ode.step", h, h > 0.0 && h <= 10.0, "(0, 10]")?;
+            check("solver.ode.step", h, (1e-4..=0.1).contains(&h), "[1e-4, 0.1]")?;
         }
         if let Some(n) = self.max_steps {
             check(
                 "solver.ode.max_steps",
                 n as f64,
-                (10..=100_000_000).contains(&n),
-                "[10, 1e8]",
+                (1000..=100_000_000).contains(&n),
+                "[1000, 1e8]",
             )?;
         }
         if let Some(d) = self.max_depth {
@@ -420,7 +423,9 @@ impl OdeSettings {
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RootSettings {
-    /// Root tolerance on w_top, (0, 1) (`RootConfig::x_tol`).
+    /// Root tolerance on w_top, (0, 1e-2] (`RootConfig::x_tol`): at 0.1 the Fig. 4.2 bed's
+    /// root is rejected (the refinement stops short of the root); the presets' stated accuracy
+    /// (`PresetName::stated_accuracy`) holds with the preset's own x_tol.
     pub x_tol: Option<f64>,
 }
 
@@ -431,7 +436,7 @@ impl RootSettings {
     /// [`InclineError::OutOfRange`] naming `solver.root.x_tol` and its range.
     pub fn validate(&self) -> Result<(), InclineError> {
         if let Some(t) = self.x_tol {
-            check("solver.root.x_tol", t, t > 0.0 && t < 1.0, "(0, 1)")?;
+            check("solver.root.x_tol", t, t > 0.0 && t <= 1e-2, "(0, 1e-2]")?;
         }
         Ok(())
     }
@@ -573,7 +578,8 @@ pub struct CheckSettings {
     /// A solution whose global energy balance (`checks::energy_residual`) is off by more than
     /// this relative amount is rejected as an integration artefact (the balance holds to
     /// ~1e3·rtol for Dormand–Prince; RK4 at h = 0.01 produced a false root with −0.40).
-    /// (0, 1], default 1e-3.
+    /// [1e-4, 1], default 1e-3: at 1e-5 the fast preset's flow of the Fig. 4.2 bed at m_t = 25
+    /// is rejected.
     #[serde(default = "default_energy_tolerance")]
     pub energy_tolerance: f64,
 }
@@ -599,8 +605,8 @@ impl CheckSettings {
         check(
             "solver.checks.energy_tolerance",
             self.energy_tolerance,
-            self.energy_tolerance > 0.0 && self.energy_tolerance <= 1.0,
-            "(0, 1]",
+            (1e-4..=1.0).contains(&self.energy_tolerance),
+            "[1e-4, 1]",
         )
         .map(|_| ())
     }

@@ -68,11 +68,12 @@ fn each_preset_meets_its_stated_accuracy_from_small_to_large_holdups() {
     }
 }
 
-/// An RK4 scene whose shots are long at step `h` (the Fig. 4.2 bed).
-fn slow_rk4(h: f64) -> Scene {
+/// An RK4 scene whose shots are long (the Fig. 4.2 bed at the smallest step, 1e-4, and the
+/// largest step budget: ~10⁶ steps per shot).
+fn slow_rk4() -> Scene {
     let mut s = example("fig4_02_bed_holdup");
     s.solver.ode.method = Some(incline::scene::MethodName::Rk4);
-    s.solver.ode.step = Some(h);
+    s.solver.ode.step = Some(1e-4);
     s.solver.ode.max_steps = Some(100_000_000);
     s
 }
@@ -81,7 +82,7 @@ fn slow_rk4(h: f64) -> Scene {
 /// `solver.budget.evaluations`, having spent more than the limit; not "no flow".
 #[test]
 fn an_exhausted_evaluation_budget_is_a_typed_error() {
-    let mut s = slow_rk4(1e-3);
+    let mut s = slow_rk4();
     s.solver.budget.evaluations = Some(100_000);
     let e = Model::new(&s).unwrap().solve().unwrap_err();
     match e {
@@ -110,11 +111,11 @@ fn an_exhausted_evaluation_budget_is_a_typed_error() {
 }
 
 /// Case 4 (rk4, step 1e-6 … ran for minutes): with the wall-clock budget at its smallest,
-/// 0.1 s, a scene whose single shot needs ~10⁷ evaluations ends with the typed error naming
+/// 0.1 s, a scene whose single shot needs ~4·10⁶ evaluations ends with the typed error naming
 /// `solver.budget.seconds` (the assertion is on the error, not on a time).
 #[test]
 fn an_exhausted_wall_clock_budget_is_a_typed_error() {
-    let mut s = slow_rk4(1e-5);
+    let mut s = slow_rk4();
     s.solver.budget.seconds = Some(0.1);
     s.solver.budget.evaluations = Some(1_000_000_000_000);
     let e = Model::new(&s).unwrap().solve().unwrap_err();
@@ -122,7 +123,8 @@ fn an_exhausted_wall_clock_budget_is_a_typed_error() {
         InclineError::BudgetExhausted { key, spent, limit } => {
             assert_eq!(key, "solver.budget.seconds");
             assert_eq!(limit, 0.1);
-            assert!(spent > limit, "{spent}");
+            // Reported to the millisecond.
+            assert!(spent >= limit, "{spent}");
         }
         other => panic!("{other:?}"),
     }
@@ -165,11 +167,13 @@ fn the_progress_hook_reports_evaluations_and_depth() {
 type Edit = fn(&mut Scene, f64);
 
 /// Validation ranges that work: each end of the accepted range of `solver.ode.rtol`,
-/// `solver.ode.atol`, `solver.budget.seconds` and `solver.budget.evaluations` solves the
-/// Fig. 4.2 example (its one flow), and a value just outside is `OutOfRange` naming the key.
+/// `solver.ode.atol`, `solver.budget.seconds`, `solver.budget.evaluations`,
+/// `solver.ode.max_steps`, `solver.root.x_tol` and `solver.checks.energy_tolerance` solves
+/// the Fig. 4.2 example (its one flow), and a value just outside is `OutOfRange` naming the
+/// key. (`solver.root.x_tol` has no lower end: 1e-300 stands for it.)
 #[test]
 fn the_ends_of_each_accepted_range_solve_and_just_outside_is_refused() {
-    let cases: [(&str, f64, f64, f64, f64, Edit); 4] = [
+    let cases: [(&str, f64, f64, f64, f64, Edit); 7] = [
         ("solver.ode.rtol", 1e-16, 1e-4, 0.99e-16, 1.01e-4, |s, v| {
             s.solver.ode.rtol = Some(v)
         }),
@@ -186,6 +190,20 @@ fn the_ends_of_each_accepted_range_solve_and_just_outside_is_refused() {
             99_999.0,
             1e12 + 1.0,
             |s, v| s.solver.budget.evaluations = Some(v as u64),
+        ),
+        ("solver.ode.max_steps", 1000.0, 1e8, 999.0, 1e8 + 1.0, |s, v| {
+            s.solver.ode.max_steps = Some(v as usize)
+        }),
+        ("solver.root.x_tol", 1e-300, 1e-2, 0.0, 1.01e-2, |s, v| {
+            s.solver.root.x_tol = Some(v)
+        }),
+        (
+            "solver.checks.energy_tolerance",
+            1e-4,
+            1.0,
+            0.99e-4,
+            1.01,
+            |s, v| s.solver.checks.energy_tolerance = v,
         ),
     ];
     let base = example("fig4_02_bed_holdup");
@@ -212,4 +230,53 @@ fn the_ends_of_each_accepted_range_solve_and_just_outside_is_refused() {
             }
         }
     }
+}
+
+/// The Fig. 4.2 bed at m_t = 1e-3 with RK4 at step `h`, on a w_top range of ±10 % around the
+/// default solve's flow scanned at 3 points (hot columns run to the depth limit at a fixed
+/// step): its one flow.
+fn rk4_solves_at(h: f64) {
+    let w = flows(&at_holdup("fig4_02_bed_holdup", 1e-3))[0].0;
+    let mut s = at_holdup("fig4_02_bed_holdup", 1e-3);
+    s.solver.scan.w_top_min = 0.9 * w;
+    s.solver.scan.w_top_max = 1.1 * w;
+    s.solver.scan.points = Some(3);
+    s.solver.scan.stride = Some(1);
+    s.solver.ode.method = Some(incline::scene::MethodName::Rk4);
+    s.solver.ode.step = Some(h);
+    let f = Model::new(&s).unwrap().solve();
+    assert!(
+        f.as_ref().is_ok_and(|f| f.solutions.len() == 1),
+        "step {h}: {:?}",
+        f.err()
+    );
+}
+
+/// The RK4 step's accepted range [1e-4, 0.1]: the upper end solves (the lower end in
+/// [`the_smallest_rk4_step_solves`]); just outside either end is refused.
+#[test]
+fn the_ends_of_the_rk4_step_range() {
+    rk4_solves_at(0.1);
+    for h in [0.99e-4, 0.101] {
+        let mut s = at_holdup("fig4_02_bed_holdup", 1e-3);
+        s.solver.ode.step = Some(h);
+        assert!(
+            matches!(
+                Model::new(&s),
+                Err(InclineError::OutOfRange {
+                    key: "solver.ode.step",
+                    ..
+                })
+            ),
+            "step {h}"
+        );
+    }
+}
+
+/// The lower end of the RK4 step, 1e-4, solves too (17 s in release: ~10⁶ steps per shot,
+/// hence not in the default suite; `cargo test --release -p incline -- --ignored smallest`).
+#[test]
+#[ignore = "17 s: run with --ignored"]
+fn the_smallest_rk4_step_solves() {
+    rk4_solves_at(1e-4);
 }

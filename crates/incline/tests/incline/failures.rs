@@ -5,19 +5,23 @@ use incline::{InclineError, Model, catalogue};
 
 #[test]
 fn an_exhausted_step_budget_is_named() {
+    // The smallest step budget, 1000, at rtol 1e-16 (the tightest accepted, for the scan shots
+    // too): every shot to hold-up 6.6 needs more steps.
     let mut s = catalogue::fig4_9_three_flows();
-    s.solver.ode.max_steps = Some(10);
+    s.solver.ode.rtol = Some(1e-16);
+    s.solver.scan.rtol = Some(1e-16);
+    s.solver.ode.max_steps = Some(1000);
     let e = Model::new(&s).unwrap().solve().unwrap_err();
     let msg = e.to_string();
     match &e {
         InclineError::NoEvaluablePoint { cause, points, .. } => {
             assert!(*points >= 2);
-            assert!(cause.to_string().contains("step limit 10"), "{msg}");
+            assert!(cause.to_string().contains("step limit 1000"), "{msg}");
         }
         other => panic!("{other:?}"),
     }
     assert!(
-        msg.contains("failed at all") && msg.contains("step limit 10"),
+        msg.contains("failed at all") && msg.contains("step limit 1000"),
         "{msg}"
     );
     assert!(!e.is_no_flow(), "a step budget is not the physics");

@@ -94,22 +94,22 @@ fn solver_groups_name_their_keys_and_ranges() {
         ),
         (
             "solver.ode.step",
-            "(0, 10]",
+            "[1e-4, 0.1]",
             Box::new(|s| s.solver.ode.step = Some(0.0)),
         ),
         (
             "solver.ode.step",
-            "(0, 10]",
+            "[1e-4, 0.1]",
             Box::new(|s| s.solver.ode.step = Some(10.5)),
         ),
         (
             "solver.ode.max_steps",
-            "[10, 1e8]",
+            "[1000, 1e8]",
             Box::new(|s| s.solver.ode.max_steps = Some(9)),
         ),
         (
             "solver.ode.max_steps",
-            "[10, 1e8]",
+            "[1000, 1e8]",
             Box::new(|s| s.solver.ode.max_steps = Some(100_000_001)),
         ),
         (
@@ -124,12 +124,12 @@ fn solver_groups_name_their_keys_and_ranges() {
         ),
         (
             "solver.root.x_tol",
-            "(0, 1)",
+            "(0, 1e-2]",
             Box::new(|s| s.solver.root.x_tol = Some(0.0)),
         ),
         (
             "solver.root.x_tol",
-            "(0, 1)",
+            "(0, 1e-2]",
             Box::new(|s| s.solver.root.x_tol = Some(1.0)),
         ),
         (
@@ -169,12 +169,12 @@ fn solver_groups_name_their_keys_and_ranges() {
         ),
         (
             "solver.checks.energy_tolerance",
-            "(0, 1]",
+            "[1e-4, 1]",
             Box::new(|s| s.solver.checks.energy_tolerance = 1.5),
         ),
         (
             "solver.checks.energy_tolerance",
-            "(0, 1]",
+            "[1e-4, 1]",
             Box::new(|s| s.solver.checks.energy_tolerance = f64::NAN),
         ),
     ];
@@ -196,8 +196,8 @@ fn solver_groups_name_their_keys_and_ranges() {
     }
     // The edges of each range are accepted.
     let mut s = base_scene();
-    s.solver.ode.step = Some(10.0);
-    s.solver.ode.max_steps = Some(10);
+    s.solver.ode.step = Some(0.1);
+    s.solver.ode.max_steps = Some(1000);
     s.solver.ode.max_depth = Some(1e12);
     s.solver.scan.points = Some(2);
     s.solver.scan.stride = Some(10_000);
