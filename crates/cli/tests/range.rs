@@ -190,16 +190,36 @@ fn range_as_the_user_sees_it() {
     assert!(help.contains("range") && help.contains("branch"), "{help}");
     let out = granbc(&["range", "--help"]);
     assert!(String::from_utf8_lossy(&out.stdout).contains("granbc range examples/"));
-    // A failure (the family of bases at w_top = 0.3 leaves its box before a fold) exits 3 and
-    // prints the JSON failure object.
+    // At a warm w_top (0.3, not a cold scene) the family of bases thins to nothing below and
+    // approaches its asymptote above (incline::range::top_range; the ends are checked against
+    // independent solves in the incline tests).
     let s = example("fig4_06_incline_range_theta");
     let out = granbc(&["range", s.to_str().unwrap(), "--format", "json"]);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["ends"][0]["kind"], "vanishing", "{v}");
+    assert_eq!(v["ends"][1]["kind"], "asymptote", "{v}");
+    // A failure (a hold-up of 100, above the saturated hold-up of the columns ~51: no flow at
+    // any inclination) exits 3 and prints the JSON failure object.
+    let dir = std::env::temp_dir().join(format!("granbc-range-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let heavy = dir.join("heavy.toml");
+    let t = std::fs::read_to_string(example("fig4_09_three_flows")).unwrap();
+    std::fs::write(&heavy, t.replace("m_t = 6.6\n", "m_t = 100.0\n")).unwrap();
+    let out = granbc(&["range", heavy.to_str().unwrap(), "--format", "json"]);
     assert_eq!(out.status.code(), Some(3));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["error"]["exit_code"], 3);
+    assert!(
+        v["error"]["message"].as_str().unwrap().contains("no steady flow"),
+        "{v}"
+    );
     // A bad scene exits 2 naming the key.
-    let dir = std::env::temp_dir().join(format!("granbc-range-test-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
     let bad = dir.join("bad.toml");
     let t = std::fs::read_to_string(example("fig4_09_three_flows")).unwrap();
     std::fs::write(&bad, t.replace("e = 0.9\n", "e = 1.5\n")).unwrap();

@@ -1510,8 +1510,9 @@ pub struct TopRangeConfig {
     /// Two flows at the scene's φ are on one traced family when its hold-up there agrees to
     /// this relative tolerance, > 0.
     pub same_flow_rel: f64,
-    /// A family whose point budget runs out with its last this many points within 1e-6·φ
-    /// of each other approaches an asymptote in φ ([`EndKind::Asymptote`]), ≥ 2.
+    /// A family that ends (point budget, failing corrector) with its last this many points
+    /// (at least 5) within 1e-4·max(1, φ) of each other approaches an asymptote in φ
+    /// ([`EndKind::Asymptote`]), ≥ 2.
     pub stall_points: usize,
 }
 
@@ -1553,10 +1554,13 @@ impl Default for TopRangeConfig {
     }
 }
 
-/// The span in φ of the `n` points at the end of `points` where `pt` lies, when it is below
-/// 1e-6·max(1, φ): the family stalls in φ there.
+/// The span in φ of the last `n` points (at most as many as there are, at least 5) at the end
+/// of `points` where `pt` lies, when it is below 1e-4·max(1, φ): the family stalls in φ
+/// there (its hold-up grows while φ barely moves), and the span is how well the asymptote is
+/// located.
 fn stalled(points: &[PhiPoint], pt: PhiPoint, n: usize) -> Option<f64> {
-    if points.len() < n || n < 2 {
+    let n = n.min(points.len());
+    if n < 5 {
         return None;
     }
     let tail = if points.first() == Some(&pt) {
@@ -1567,7 +1571,7 @@ fn stalled(points: &[PhiPoint], pt: PhiPoint, n: usize) -> Option<f64> {
     let (lo, hi) = tail.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), q| {
         (a.min(q.phi_deg), b.max(q.phi_deg))
     });
-    (hi - lo <= 1e-6 * pt.phi_deg.abs().max(1.0)).then_some(hi - lo)
+    (hi - lo <= 1e-4 * pt.phi_deg.abs().max(1.0)).then_some(hi - lo)
 }
 
 /// One end of [`top_range`].
@@ -1620,12 +1624,35 @@ pub fn top_range(model: &Model, cfg: &TopRangeConfig) -> Result<TopRange, RangeE
         Target::Holdup(m_t) => return Err(RangeError::NeedsTopTemperature { m_t }),
     };
     cfg.validate()?;
-    let phi0 = model.scene().flow.phi_deg;
+    // The families are traced from the flows at the scene's φ or, where it has none, at the
+    // nearest φ of a 1° grid that has (nearest first, below before above).
+    let scene_phi = model.scene().flow.phi_deg;
+    let (lo_deg, hi_deg) = cfg.branch.phi_range_deg;
+    let grid = (1..=45).flat_map(|k| [scene_phi - f64::from(k), scene_phi + f64::from(k)]);
+    let mut tried = 0;
+    let mut start = None;
+    for phi in std::iter::once(scene_phi)
+        .chain(grid)
+        .filter(|p| (lo_deg..=hi_deg).contains(p))
+    {
+        tried += 1;
+        if let Some((_, flows)) = flows_or_none(model, phi)? {
+            start = Some((phi, flows));
+            break;
+        }
+    }
+    let Some((phi0, flows)) = start else {
+        return Err(RangeError::NoFlowOnGrid {
+            step_deg: 1.0,
+            points: tried,
+            from_deg: lo_deg,
+            to_deg: hi_deg,
+        });
+    };
     let model_err = |source| RangeError::Model {
         phi_deg: phi0,
         source,
     };
-    let flows = model.solve().map_err(model_err)?.solutions;
     let mut branch_cfg = cfg.branch;
     branch_cfg.m_range.1 = m_max.max(branch_cfg.m_range.0 * 2.0);
     let (m_lo, m_hi) = branch_cfg.m_range;
@@ -1662,7 +1689,12 @@ pub fn top_range(model: &Model, cfg: &TopRangeConfig) -> Result<TopRange, RangeE
                 (&two[1], last, b.points.iter().rev().nth(1)),
             ] {
                 let step = match (end, stalled(&b.points, pt, cfg.stall_points)) {
-                    (BranchEnd::MaxPoints, Some(span)) => span,
+                    (
+                        BranchEnd::MaxPoints
+                        | BranchEnd::CorrectorFailed { .. }
+                        | BranchEnd::ResidualFailed { .. },
+                        Some(span),
+                    ) => span,
                     _ => next.map_or(0.0, |q| (q.phi_deg - pt.phi_deg).abs()),
                 };
                 let kind = match *end {
@@ -1676,9 +1708,14 @@ pub fn top_range(model: &Model, cfg: &TopRangeConfig) -> Result<TopRange, RangeE
                     } => EndKind::Packed,
                     // A closed family has no ends: its extremes of φ are folds.
                     BranchEnd::Closed => continue,
-                    // The point budget ran out with φ stalled: the family approaches an
-                    // asymptote in φ (the base deepens without bound, the hold-up saturates).
-                    BranchEnd::MaxPoints if stalled(&b.points, pt, cfg.stall_points).is_some() => {
+                    // The point budget ran out (or the corrector failed) with φ stalled: the
+                    // family approaches an asymptote in φ (the base deepens without bound, the
+                    // hold-up saturates).
+                    BranchEnd::MaxPoints
+                    | BranchEnd::CorrectorFailed { .. }
+                    | BranchEnd::ResidualFailed { .. }
+                        if stalled(&b.points, pt, cfg.stall_points).is_some() =>
+                    {
                         EndKind::Asymptote
                     }
                     ref other => {
