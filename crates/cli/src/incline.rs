@@ -63,7 +63,20 @@ pub struct Settings {
     pub nu_top: f64,
     /// Mass fraction below the depth β (§4.3).
     pub mass_fraction: f64,
+    /// The depth limit of the columns (`solver.ode.max_depth`); `None`: `max_depth_rule`.
+    pub max_depth: Option<f64>,
+    /// How the depth limit is set: the setting, or the default rule (flows deeper than it are
+    /// not found).
+    pub max_depth_rule: &'static str,
+    /// Wall-clock budget of each solve (`solver.budget.seconds`).
+    pub budget_seconds: f64,
+    /// Evaluation budget of each solve (`solver.budget.evaluations`).
+    pub budget_evaluations: u64,
 }
+
+/// The default depth limit of a column, in words ([`incline::Model::max_depth`]).
+pub const DEFAULT_DEPTH_RULE: &str =
+    "100 times the depth an isothermal column at the shot's w_top needs to hold m_t";
 
 impl Settings {
     /// The settings of a solver record.
@@ -109,6 +122,14 @@ impl Settings {
             energy_tolerance: r.energy_tolerance,
             nu_top: r.nu_top,
             mass_fraction: r.mass_fraction,
+            max_depth: r.max_depth,
+            max_depth_rule: if r.max_depth.is_some() {
+                "solver.ode.max_depth"
+            } else {
+                DEFAULT_DEPTH_RULE
+            },
+            budget_seconds: r.budget.seconds,
+            budget_evaluations: r.budget.evaluations,
         }
     }
 
@@ -122,8 +143,12 @@ impl Settings {
         let scan_tol = self
             .scan_rtol
             .map_or(String::new(), |t| format!(" at rtol {t:e}"));
+        let depth = self.max_depth.map_or_else(
+            || "100 x the isothermal depth".to_string(),
+            |d| format!("{d} (solver.ode.max_depth)"),
+        );
         format!(
-            "preset {}; {method}; root x_tol = {:e}; w_top scanned in [{}, {}] on {} {} points (every {} first){scan_tol}; energy balance to {:e}",
+            "preset {}; {method}; root x_tol = {:e}; w_top scanned in [{}, {}] on {} {} points (every {} first){scan_tol}; energy balance to {:e}; columns to depth {depth}; budget {} s, {:e} evaluations per solve",
             self.preset,
             self.root_x_tol,
             self.w_top_range[0],
@@ -131,7 +156,9 @@ impl Settings {
             self.scan_points,
             if self.scan_log { "log-spaced" } else { "uniform" },
             self.scan_stride,
-            self.energy_tolerance
+            self.energy_tolerance,
+            self.budget_seconds,
+            self.budget_evaluations as f64,
         )
     }
 }
@@ -169,6 +196,24 @@ pub struct RunReport {
     pub solutions: Vec<SolutionReport>,
     /// Rejected brackets.
     pub rejected: Vec<Rejected>,
+    /// What resolving the scan did beyond it.
+    pub resolution: ScanResolution,
+}
+
+/// What resolving the scan did beyond it (`solve::shooting::Resolution`): dips of the
+/// residual searched for a pair of close flows, w_top regions rescanned at full fidelity
+/// because the scan's signs were not trusted there, flows merged (found from two brackets),
+/// and the residual evaluations spent.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ScanResolution {
+    /// Dips searched.
+    pub dips: usize,
+    /// Regions [a, b] of w_top rescanned at full fidelity.
+    pub rescanned: Vec<[f64; 2]>,
+    /// Flows merged into another.
+    pub merged: usize,
+    /// Residual evaluations spent.
+    pub evaluations: usize,
 }
 
 /// Solves a validated scene: every steady flow, with profiles on the scene's grid.
@@ -246,7 +291,10 @@ fn no_flow_hint(model: &Model, e: &InclineError) -> Option<String> {
             String::new()
         }
     };
-    Some(match steady_range(model, phi_deg, &cfg) {
+    let found = steady_range(model, phi_deg, &cfg);
+    // Above the range the flows deepen without bound: the depth limit is what a user meets.
+    let above = matches!(&found, Ok(r) if phi_deg > r.hi.phi_deg);
+    let range = match found {
         Ok(r) if (r.lo.phi_deg..=r.hi.phi_deg).contains(&phi_deg) => format!(
             "Flows at neighbouring inclinations exist (steady range at this hold-up about [{:.2}, {:.2}] deg, walking from phi in {step} deg steps and bisecting each end to a {tol:.3} deg bracket); widen solver.scan.w_top_min / solver.scan.w_top_max or raise solver.scan.points.",
             r.lo.phi_deg, r.hi.phi_deg,
@@ -271,7 +319,36 @@ fn no_flow_hint(model: &Model, e: &InclineError) -> Option<String> {
             "No inclination on a {step_deg} deg grid over [{from_deg}, {to_deg}] deg has a steady flow at this hold-up; change the material, base, vibration or flow.m_t."
         ),
         Err(er) => format!("The steady range in phi at this hold-up could not be determined: {er}."),
-    })
+    };
+    Some(format!(
+        "{range} `granbc range` finds both ends by continuation, with the criterion of each.{}",
+        if above {
+            depth_limit_note(model)
+        } else {
+            String::new()
+        }
+    ))
+}
+
+/// Where the columns at the top of the w_top range stop at the depth limit before they hold
+/// m_t, a flow deeper than the limit may exist there: say so, naming the settings (one shot).
+fn depth_limit_note(model: &Model) -> String {
+    let incline::scene::Target::Holdup(m_t) = model.target() else {
+        return String::new();
+    };
+    let w = model.solver_record().w_range.1;
+    let limit = model.max_depth(w, m_t);
+    match model.holdup_residual(w, m_t) {
+        Err(InclineError::HoldupNotReached { depth, mass, .. }) if depth >= limit * (1.0 - 1e-9) => format!(
+            " The columns at w_top = {w} stop at the depth limit {limit:.6} before they hold m_t (hold-up {mass:.6} there): a deeper flow is not searched; raise solver.ode.max_depth{} or solver.scan.w_top_max to look for one.",
+            if model.solver_record().max_depth.is_none() {
+                " (default: 100 times the isothermal depth)"
+            } else {
+                ""
+            }
+        ),
+        _ => String::new(),
+    }
 }
 
 /// The report of solved flows.
@@ -300,6 +377,12 @@ pub fn report(scene: &Scene, flows: &SteadyFlows) -> Result<RunReport, CliError>
                 reason: r.to_string(),
             })
             .collect(),
+        resolution: ScanResolution {
+            dips: flows.resolution.dips,
+            rescanned: flows.resolution.rescanned.iter().map(|&(a, b)| [a, b]).collect(),
+            merged: flows.resolution.merged,
+            evaluations: flows.resolution.evaluations,
+        },
     })
 }
 
@@ -479,6 +562,24 @@ impl RunReport {
                 s,
                 "rejected bracket [{}, {}]: {}",
                 r.bracket[0], r.bracket[1], r.reason
+            );
+        }
+        let res = &self.resolution;
+        if !res.rescanned.is_empty() || res.merged > 0 {
+            let regions: Vec<String> = res
+                .rescanned
+                .iter()
+                .map(|[a, b]| format!("[{a:.6}, {b:.6}]"))
+                .collect();
+            let _ = writeln!(
+                s,
+                "scan resolved: w_top rescanned at full fidelity in {} (the scan's signs were its noise there); {} flow(s) found twice merged",
+                if regions.is_empty() {
+                    "no region".to_string()
+                } else {
+                    regions.join(", ")
+                },
+                res.merged
             );
         }
         s

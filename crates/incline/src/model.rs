@@ -87,6 +87,10 @@ pub struct SolverRecord {
     pub mass_fraction: f64,
     /// The run budget of each solve (`solver.budget`).
     pub budget: crate::scene::Budget,
+    /// The depth limit of every column (`solver.ode.max_depth`); `None`: 100 times the depth
+    /// an isothermal column at the shot's w_top needs ([`Model::max_depth`]). A flow deeper
+    /// than the limit is not found: its columns stop before they hold m_t.
+    pub max_depth: Option<f64>,
 }
 
 /// A scene assembled and validated: closure, restitution, boundary and solver settings.
@@ -425,6 +429,7 @@ impl Model {
                 nu_top: scene.flow.nu_top,
                 mass_fraction: scene.flow.mass_fraction,
                 budget: s.budget.budget(),
+                max_depth: scene.solver.ode.max_depth,
             },
             shooting,
             progress: None,

@@ -160,6 +160,10 @@ pub struct SteadyFlows {
     pub rejected: Vec<Rejected<InclineError>>,
     /// The solver settings.
     pub settings: SolverRecord,
+    /// What resolving the scan did and cost (prescribed hold-up: dips searched, regions
+    /// rescanned at full fidelity, roots merged; `solve::shooting::Resolution`); empty with a
+    /// prescribed w_top.
+    pub resolution: shooting::Resolution,
 }
 
 impl Solution {
@@ -409,6 +413,7 @@ impl Model {
             scan: roots.samples,
             rejected: roots.rejected,
             settings: self.record,
+            resolution: roots.resolution,
         })
     }
 
@@ -588,6 +593,7 @@ impl Model {
             scan: samples,
             rejected,
             settings: self.record,
+            resolution: shooting::Resolution::default(),
         })
     }
 

@@ -10,6 +10,7 @@ mod examples;
 mod formats;
 mod help;
 mod plots;
+mod range_edges;
 mod sweep;
 mod sweep_outputs;
 mod toy;
