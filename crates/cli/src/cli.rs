@@ -125,7 +125,7 @@ pub enum Command {
     },
     /// The steady range in phi at the scene's hold-up (or its fixed w_top): both ends by
     /// continuation, each with its criterion, tolerance and the flow there.
-    #[command(after_help = RANGE_HELP)]
+    #[command(after_help = help_text(HelpFor::Range))]
     Range {
         /// The scene file (TOML).
         scene: PathBuf,
@@ -135,7 +135,7 @@ pub enum Command {
         format: Option<Format>,
     },
     /// Follow the scene's solution family in one parameter through its folds (continuation).
-    #[command(after_help = BRANCH_HELP)]
+    #[command(after_help = help_text(HelpFor::Branch))]
     Branch {
         /// The scene file (TOML).
         scene: PathBuf,
@@ -155,20 +155,6 @@ pub enum Command {
         plot: bool,
     },
 }
-
-/// `granbc range --help` epilogue.
-const RANGE_HELP: &str = "Examples (scenes in examples/):
-  granbc range examples/fig4_09_three_flows.toml
-      m_t = 6.6: lower end a fold (flows #2, #3 merge), upper end where the flow deepens without bound
-  granbc range examples/range/fig4_06_cold_range.toml --format json
-      w_top = 1e-3 (the cold flows of Figs 4.6, 4.7): the fold phi_exist, phi at beta = 2, phi_max";
-
-/// `granbc branch --help` epilogue.
-const BRANCH_HELP: &str = "Examples (scenes in examples/):
-  granbc branch examples/fig4_08_incline_free_surface.toml --param flow.m_t --out out/fig4_08 --plot
-      Fig. 4.8: m_t against w_top at phi = 13.5 deg, its two folds in folds.csv
-  granbc branch examples/fig4_09_three_flows.toml --param flow.phi_deg --format json
-      the flows of hold-up 6.6 against phi, through the folds that end the steady range";
 
 fn stdout(text: &str) -> Result<(), CliError> {
     std::io::stdout()
@@ -289,6 +275,10 @@ pub enum HelpFor {
     Sweep,
     /// `granbc describe --help`.
     Describe,
+    /// `granbc range --help`.
+    Range,
+    /// `granbc branch --help`.
+    Branch,
 }
 
 /// The numeric keys of one application's scene ([`sweepable_keys`]).
@@ -298,6 +288,16 @@ impl AppVisitor for KeysVisit {
     type Output = Result<Vec<String>, CliError>;
     fn visit<A: Application>(self) -> Result<Vec<String>, CliError> {
         sweepable_keys::<A>()
+    }
+}
+
+/// The keys one application's `branch` follows ([`Application::BRANCH_PARAMS`]).
+struct BranchKeysVisit;
+
+impl AppVisitor for BranchKeysVisit {
+    type Output = Vec<&'static str>;
+    fn visit<A: Application>(self) -> Vec<&'static str> {
+        A::BRANCH_PARAMS.to_vec()
     }
 }
 
@@ -324,14 +324,46 @@ pub fn help_text(which: HelpFor) -> String {
             "granbc sweep examples/fig4_03_bed_normal_fraction.toml --param vibration.vn2 --from 0 --to 3 --steps 13 --complement vibration.vt2=3",
         ],
         HelpFor::Describe => vec!["granbc describe examples/fig4_16_phase_180.toml"],
+        HelpFor::Range => vec![
+            "granbc range examples/fig4_09_three_flows.toml",
+            "    m_t = 6.6: the lower end a fold (flows #2, #3 merge), the upper end where the flow deepens without bound",
+            "granbc range examples/range/fig4_06_cold_range.toml --format json",
+            "    w_top = 1e-3 (the cold flows of Figs 4.6, 4.7): the fold phi_exist, phi at beta = 2, phi_max",
+            "granbc range examples/fig4_06_incline_range_theta.toml",
+            "    w_top = 0.3: the flow thins to nothing below, the base deepens without bound above",
+        ],
+        HelpFor::Branch => vec![
+            "granbc branch examples/fig4_08_incline_free_surface.toml --param flow.m_t --out out/fig4_08 --plot",
+            "    Fig. 4.8: m_t against w_top at phi = 13.5 deg, its two folds in folds.csv",
+            "granbc branch examples/fig4_09_three_flows.toml --param flow.phi_deg --format json",
+            "    the flows of hold-up 6.6 against phi, through the folds that end the steady range",
+        ],
     };
     let mut s = String::from("Examples:\n");
     for e in examples {
         s.push_str(&format!("  {e}\n"));
     }
+    if which == HelpFor::Top {
+        s.push_str("  granbc range examples/fig4_09_three_flows.toml\n");
+        s.push_str("  granbc branch examples/fig4_08_incline_free_surface.toml --param flow.m_t\n");
+    }
     s.push_str(
-        "\nExample scenes (one per figure family of Chapter 4, each with the command of its figure in its header comment) are in the folder examples/ of the repository, relative to the checkout.\n",
+        "\nExample scenes (one per figure family of Chapter 4, each with the command of its figure in its header comment) are in the folder examples/ of the repository, relative to the checkout; scenes for range and branch also in examples/range/.\n",
     );
+    if which == HelpFor::Range {
+        return s;
+    }
+    if which == HelpFor::Branch {
+        for name in crate::app::APPLICATIONS {
+            if let Ok(keys) = with_application(name, BranchKeysVisit) {
+                s.push_str(&format!(
+                    "\nKeys `{name}` scenes can follow (--param): {}\n",
+                    keys.join(", ")
+                ));
+            }
+        }
+        return s;
+    }
     for name in crate::app::APPLICATIONS {
         s.push_str(&format!(
             "\n{SWEEPABLE_KEYS_HEADING} of `{name}` scenes (--param, --param2; `vibration.KEY` is short for the vibration form the scene uses):\n"

@@ -10,11 +10,13 @@
 //! - `granbc run SCENE.toml [--out DIR] [--format csv|json] [--plot]` — every steady flow of
 //!   the scene, its scalars (β, ṁ (4.24), slip, u_top, u_bottom, ū, ν̄, w̄, w_top, w_base)
 //!   and profiles ν(Y), w(Y), u(Y);
-//! - `granbc sweep SCENE.toml --param KEY --from A --to B --steps N [--param2 …]` — the
-//!   scalars over a grid of one or two dotted scene keys, in parallel (rayon), identical to a
-//!   serial run;
-//! - `granbc describe SCENE.toml` — the model terms the scene activates and the solver
-//!   settings;
+//! - `granbc sweep SCENE.toml --param KEY --from A --to B --steps N [--param2 …]
+//!   [--zero SCALAR,…] [--plot [--plot-y SCALAR,…]]` — the scalars over a grid of one or two
+//!   dotted scene keys, in parallel (rayon), identical to a serial run; zero crossings of
+//!   chosen scalars between grid points refined by Brent on the parameter, per flow label;
+//!   plots of scalars against the parameter;
+//! - `granbc describe SCENE.toml` — the model terms the scene activates, the units, every
+//!   scene value marked `(scene)` or `(default)`, and the solver settings;
 //! - `granbc range SCENE.toml [--format csv|json]` — the steady range in φ at the scene's
 //!   hold-up (or its fixed w_top), both ends by continuation with the criterion of each
 //!   ([`range`]; optional for an application: [`app::Application::range`]);
