@@ -1274,7 +1274,7 @@ fn top_range_report(
         parameter: "flow.phi_deg".into(),
         fixed: format!("w_top = {w_top}"),
         method: format!(
-            "pseudo-arclength continuation of the bases at w_top = {w_top} in (ln m, phi) both ways from the {} flow(s) at phi = {} deg ({} famil{}), m in [{}, {}] (flow.m_max); folds to the corrector tolerance {:e}*max(1, phi); other ends to the last continuation step (not a cold scene: the limits of Figs 4.6, 4.7 need the dense branch's fold)",
+            "pseudo-arclength continuation of the bases at w_top = {w_top} in (ln m, phi) both ways from the {} flow(s) at phi = {} deg ({} famil{}), m in [{}, {}] (flow.m_max); folds to the corrector tolerance {:e}*max(1, phi); an asymptote bracketed by the existence of a flow to {:e}*max(1, phi); other ends to the last continuation step (not a cold scene: the limits of Figs 4.6, 4.7 need the dense branch's fold)",
             r.start.1,
             r.start.0,
             r.families,
@@ -1282,6 +1282,7 @@ fn top_range_report(
             cfg.branch.m_range.0,
             model.scene().flow.m_max,
             c.corrector.x_tol,
+            cfg.asymptote_x_tol,
         ),
         ends: vec![end("lower", r.lo), end("upper", r.hi)],
         folds: r
@@ -1298,11 +1299,12 @@ fn top_range_report(
             "ds": c.ds, "ds_min": c.ds_min, "ds_max": c.ds_max,
             "max_points": c.max_points,
             "m_range": [cfg.branch.m_range.0, model.scene().flow.m_max],
+            "asymptote_x_tol": cfg.asymptote_x_tol,
             "phi_range_deg": [cfg.branch.phi_range_deg.0, cfg.branch.phi_range_deg.1],
             "solver": solver,
         }),
         cost: RangeCost {
-            solves: 1,
+            solves: 1 + r.solves,
             evaluations: r.evaluations,
         },
     })

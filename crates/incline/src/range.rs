@@ -1514,18 +1514,26 @@ pub struct TopRangeConfig {
     /// (at least 5) within 1e-4·max(1, φ) of each other approaches an asymptote in φ
     /// ([`EndKind::Asymptote`]), ≥ 2.
     pub stall_points: usize,
+    /// An asymptote is then bracketed by the existence of a flow and bisected to this many
+    /// times max(1, φ) (degrees), in [1e-12, 1e-2].
+    pub asymptote_x_tol: f64,
 }
 
 impl TopRangeConfig {
     /// The continuation of [`PhiBranchConfig::default`] (at most 400 points), for every
     /// preset (its corrector tolerance is the accuracy of a fold); flows at the scene's φ one
-    /// family within 1e-4 of their hold-up; an asymptote where the last 20 points stall.
+    /// family within 1e-4 of their hold-up; an asymptote where the last 20 points stall,
+    /// bisected by existence to 1e-4 (fast), 1e-6 (default), 1e-8 (accurate) times max(1, φ).
     pub fn preset(p: Preset) -> Self {
-        let _ = p;
         TopRangeConfig {
             branch: PhiBranchConfig::default(),
             same_flow_rel: 1e-4,
             stall_points: 20,
+            asymptote_x_tol: match p {
+                Preset::Fast => 1e-4,
+                Preset::Default => 1e-6,
+                Preset::Accurate => 1e-8,
+            },
         }
     }
 
@@ -1539,6 +1547,13 @@ impl TopRangeConfig {
         }
         if self.stall_points < 2 {
             return Err(out_of_range("stall_points", self.stall_points as f64, ">= 2"));
+        }
+        if !(1e-12..=1e-2).contains(&self.asymptote_x_tol) {
+            return Err(out_of_range(
+                "asymptote_x_tol",
+                self.asymptote_x_tol,
+                "[1e-12, 1e-2]",
+            ));
         }
         self.branch.validate().map_err(|e| RangeError::Branch {
             start_deg: f64::NAN,
@@ -1602,6 +1617,8 @@ pub struct TopRange {
     pub start: (f64, usize),
     /// Families traced (flows at the scene's φ on none traced before).
     pub families: usize,
+    /// Solves spent bracketing asymptotes by the existence of a flow.
+    pub solves: usize,
     /// Residual evaluations of the continuations.
     pub evaluations: usize,
 }
@@ -1772,12 +1789,74 @@ pub fn top_range(model: &Model, cfg: &TopRangeConfig) -> Result<TopRange, RangeE
             },
         }
     };
+    let (mut lo, mut hi) = (end_at(lowest), end_at(highest));
+    let mut solves = 0;
+    for (end, dir) in [(&mut lo, -1.0), (&mut hi, 1.0)] {
+        if end.kind == EndKind::Asymptote {
+            solves += bracket_asymptote(model, end, dir, cfg)?;
+        }
+    }
     Ok(TopRange {
-        lo: end_at(lowest),
-        hi: end_at(highest),
+        lo,
+        hi,
         folds,
         start: (phi0, flows.len()),
         families: traced.len(),
         evaluations,
+        solves,
     })
+}
+
+/// An asymptote's φ bracketed by the existence of a flow: outward from the last continuation
+/// point (which has a flow) by steps 1e-4·max(1, φ), doubling, to the first φ without one,
+/// then bisected to `cfg.asymptote_x_tol`·max(1, φ). The end becomes the last φ with a flow,
+/// its tolerance the final bracket's width. Returns the solves spent.
+fn bracket_asymptote(
+    model: &Model,
+    end: &mut TopRangeEnd,
+    dir: f64,
+    cfg: &TopRangeConfig,
+) -> Result<usize, RangeError> {
+    let (lo_deg, hi_deg) = cfg.branch.phi_range_deg;
+    let scale = end.phi_deg.abs().max(1.0);
+    let mut inside = end.phi_deg;
+    let mut step = 1e-4 * scale;
+    let mut solves = 0;
+    let mut outside = None;
+    for _ in 0..40 {
+        let phi = (inside + dir * step).clamp(lo_deg, hi_deg);
+        if phi == inside {
+            break;
+        }
+        solves += 1;
+        if flows_or_none(model, phi)?.is_some() {
+            inside = phi;
+            step *= 2.0;
+        } else {
+            outside = Some(phi);
+            break;
+        }
+    }
+    let Some(mut outside) = outside else {
+        // Flows up to the end of the φ box: the family's stall was not its end.
+        end.kind = EndKind::GridEnd;
+        end.phi_deg = inside;
+        end.tolerance_deg = 0.0;
+        return Ok(solves);
+    };
+    for _ in 0..60 {
+        if (outside - inside).abs() <= cfg.asymptote_x_tol * scale {
+            break;
+        }
+        let mid = 0.5 * (inside + outside);
+        solves += 1;
+        if flows_or_none(model, mid)?.is_some() {
+            inside = mid;
+        } else {
+            outside = mid;
+        }
+    }
+    end.phi_deg = inside;
+    end.tolerance_deg = (outside - inside).abs();
+    Ok(solves)
 }

@@ -233,6 +233,16 @@ fn the_range_at_a_fixed_warm_w_top_ends_where_the_flow_vanishes_and_at_its_asymp
         assert!(r.lo.tolerance_deg < 1e-4 && r.hi.tolerance_deg < 1e-4, "{r:?}");
         assert_eq!(has_flow(&model, phi), inside, "phi = {phi}: {r:?}");
     }
+    // The asymptote is a bracket of existence: a flow at its end, none a tolerance beyond.
+    assert!(has_flow(&model, r.hi.phi_deg), "{r:?}");
+    assert!(!has_flow(&model, r.hi.phi_deg + r.hi.tolerance_deg), "{r:?}");
+    // From another start on the same family (phi = 13.5 deg) the brackets overlap.
+    let mut other = scene.clone();
+    other.flow.phi_deg = 13.5;
+    let r2 = top_range(&Model::new(&other).unwrap(), &TopRangeConfig::default()).unwrap();
+    let (a, b) = (r.hi.phi_deg, r.hi.phi_deg + r.hi.tolerance_deg);
+    let (c, d) = (r2.hi.phi_deg, r2.hi.phi_deg + r2.hi.tolerance_deg);
+    assert!(a <= d && c <= b, "{r:?} vs {r2:?}");
     // A hold-up scene is refused by name.
     let holdup = Model::new(&catalogue::fig4_9_three_flows()).unwrap();
     assert!(matches!(
