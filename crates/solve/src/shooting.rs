@@ -28,14 +28,17 @@
 //!    accepted when the secant step from it is below `x_tol + polish_rel_tol·rtol·|x|`; that
 //!    step is the reported error, and the accepted shot is the result.
 //!
-//! # What the scan cannot see ([`resolve`])
-//! Before refining, [`all_roots`] searches every dip of |r| (a local minimum over the samples
-//! without a sign change) for a pair of close roots, and measures the scan's error where its
-//! signs may be noise (at the ends of the evaluable runs where |r| falls towards them, and at
-//! the ends of a scan bracket that does not refine); where |r_scan| is not above
-//! `trust_factor` times that error, the region is re-evaluated at full fidelity on the fine
-//! grid. Roots refined to the same point from two brackets are merged. See the [`resolve`]
-//! module docs.
+//! # What the scan cannot see (`shooting/resolve.rs`)
+//! Before refining, [`all_roots`] bisects the edges of the evaluable domain (and looks for an
+//! evaluable island between two kinds of failure), searches every dip of |r| deeper than
+//! `dip_depth` below the chord of its neighbours (a local minimum over the samples without a
+//! sign change) for a pair of close roots, and measures the scan's error where its signs may
+//! be noise (at the ends of the evaluable runs where |r| falls towards them, at a deep dip's
+//! bottom, and at the ends of a scan bracket that does not refine); where |r_scan| is not
+//! above `trust_factor` times that error, the region is re-evaluated at full fidelity on the
+//! fine grid. A sign change that fails across an unevaluable gap is split; roots refined to
+//! the same point from two brackets are merged. [`Roots::resolution`] says what was done; the
+//! private `resolve` module has the details.
 //!
 //! If step 3 fails, Brent at full fidelity on brackets around the coarse root (10, 100, 1000
 //! scan rtol wide), then on the scan bracket widened by 0, 1, 2 steps ([`Widen`]). Without a
