@@ -1,0 +1,41 @@
+//! Vibratory sieving of monosized assemblies (Chapter 6): a bed of identical smooth inelastic
+//! spheres on a horizontal vibrating sieve whose holes are slightly larger than the particles,
+//! thermalized from below, draining slowly through the mesh.
+//!
+//! - [`scene`]: scenes (material, mesh spacings Δ_t, Δ_τ (6.60), vibration, hold-up, solver
+//!   settings) with typed validation naming each key.
+//! - [`model`]: the quasi-steady column (6.28)–(6.30) and the sieve's balances (6.32), (6.33)
+//!   corrected (`docs/errata.md`), on the verified rates of `boundary::sieve::monosized`.
+//! - [`quasi`]: every quasi-steady state at a hold-up (§6.3), its flow rate ṁ₁ (6.34) and
+//!   profiles, checked by hydrostatics and the global energy balance.
+//!
+//! ```
+//! use sieve_mono::{Model, Scene};
+//!
+//! // Fig 6.4's sieve: Delta = 1.1, alpha = 1, isotropic vibration, e = e_w = 0.9, m_t = 4.
+//! let scene: Scene = toml::from_str(r#"
+//!     [material]
+//!     e = 0.9
+//!     e_w = 0.9
+//!     [mesh]
+//!     delta = 1.1
+//!     [vibration.statistical]
+//!     alpha = 1.0
+//!     [flow]
+//!     m_t = 4.0
+//! "#).unwrap();
+//! let states = Model::new(&scene)?.solve()?;
+//! let s = &states.states[0];
+//! assert!(s.m_dot > 0.0 && s.hydrostatic_residual < 1e-5);
+//! # Ok::<(), sieve_mono::SieveError>(())
+//! ```
+
+pub mod error;
+pub mod model;
+pub mod quasi;
+pub mod scene;
+
+pub use error::SieveError;
+pub use model::{BaseState, Model, Shot, SolverRecord, StopReason};
+pub use quasi::{Profiles, QuasiSteady, QuasiSteadyStates, RootRecord};
+pub use scene::Scene;

@@ -1,0 +1,424 @@
+//! The quasi-steady column of §6.3 and its boundary conditions at the sieve.
+//!
+//! # The column
+//! The zeroth-order state on a horizontal sieve solves (6.24)–(6.27), rewritten as (6.28)–(6.30)
+//! (the sign of the dissipation term of (6.29) corrected, `docs/errata.md`): with H₀ = w₀'/w₀
+//! (so that 𝒯₀' = 2𝒯₀H₀, (6.28)), ν₀' from (6.30) and H₀' from (6.29). It is integrated from
+//! the free surface (ν = `flow.nu_top`, H = 0 so that Q = 0, (6.31)) down in the depth
+//! z = β − Y until it holds the hold-up m_t (6.23), with the state
+//!
+//! | component | variable | why |
+//! |---|---|---|
+//! | x | ln(ν/(ν_m − ν)) | resolves both the dilute top and the nearly packed, very cold layer of deep beds: an absolute error in x is a relative one in ν and in ν_m − ν |
+//! | ln w | ln √𝒯 | w falls many decades to the free surface of a deep bed |
+//! | H | w'/w | finite throughout (0 at the free surface) |
+//! | m | ∫ν dz | the hold-up reached (event m = m_t) |
+//! | g | ∫Γ dz | the energy dissipated above (a quadrature: the global energy balance) |
+//!
+//! # The sieve
+//! At the bottom of the column (the mesh plane Y = 0: the reading this crate implements of
+//! "at the sieve", with the particle centres' hold-up counted from there), the momentum
+//! balance (6.32) corrected, P₀ = M^C(λ₀) − M̃^T, determines the shielding factor λ₀ (M^C is
+//! linear in λ); the energy balance (6.33) corrected, Q₀ = 𝓕₀ − 𝓓₀ − Ẽ₀^T + (3/2)ṁ₁w₀², is
+//! the shooting residual in w_top, with Q₀ = −k₀ 𝒯₀' = −2k₀𝒯₀H₀ from the column (6.5), (6.6).
+//! The rates are `boundary::sieve::monosized`'s (the verified Chapter 5 rates at σ = 1).
+
+use boundary::Vibration;
+use boundary::sieve::DEFAULT_RULE;
+use boundary::sieve::monosized::{Monosized, MonosizedRates};
+use kinetic::{Coefficients, JenkinsRichman, Restitution};
+use solve::ode::{Method, OdeConfig, OdeSystem, Trajectory, integrate, integrate_to_end};
+use solve::root::{RootConfig, ScanConfig};
+use solve::shooting::{Ladder, ShootingConfig};
+
+use crate::SieveError;
+use crate::scene::Scene;
+
+/// Number of state components of the column.
+pub const N_STATE: usize = 5;
+
+/// ν is kept below ν_m(1 − PACKING_GUARD): the logit at the guard.
+const PACKING_GUARD: f64 = 1e-100;
+/// ln((1 − g)/g) at [`PACKING_GUARD`].
+const X_GUARD: f64 = 230.258_509_299_404_57;
+/// The column stops as diluted where ν falls below this fraction of ν_top.
+const DILUTION_FACTOR: f64 = 1e-3;
+/// The scan's relative tolerance (the sign of the residual needs few digits).
+const SCAN_RTOL: f64 = 1e-4;
+
+/// Solver settings actually used (recorded in every result).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolverRecord {
+    /// The preset.
+    pub preset: crate::scene::PresetName,
+    /// The ODE settings of the refined shots.
+    pub ode: OdeConfig,
+    /// The ODE settings of the scan shots.
+    pub scan_ode: OdeConfig,
+    /// The w_top range searched.
+    pub w_range: (f64, f64),
+    /// The bracket scan (log-spaced in w_top).
+    pub scan: ScanConfig,
+    /// The root finder of the refinement.
+    pub root: RootConfig,
+    /// Largest relative residual of the global energy balance and of hydrostatics.
+    pub check_tolerance: f64,
+}
+
+/// A scene assembled: closure, restitution, sieve rates and solver settings.
+#[derive(Debug, Clone)]
+pub struct Model {
+    pub(crate) scene: Scene,
+    pub(crate) closure: JenkinsRichman,
+    pub(crate) nu_m: f64,
+    pub(crate) e: Restitution,
+    pub(crate) sieve: Monosized,
+    /// (Δ_t, Δ_τ).
+    pub(crate) spacings: (f64, f64),
+    pub(crate) record: SolverRecord,
+    pub(crate) shooting: ShootingConfig,
+}
+
+/// How a shot ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StopReason {
+    /// The column holds m_t (the event m = m_t).
+    Target,
+    /// ν reached the packing guard.
+    Packing,
+    /// ν fell below the dilution stop.
+    Diluted,
+    /// The depth limit was reached.
+    DepthLimit,
+}
+
+/// The state at the bottom of a column that holds m_t, and the sieve's balances there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BaseState {
+    /// The depth of the column, β (the height of the free surface above the mesh).
+    pub depth: f64,
+    /// ν₀ at the mesh.
+    pub nu: f64,
+    /// w₀ at the mesh.
+    pub w: f64,
+    /// H₀ = w₀'/w₀ at the mesh.
+    pub big_h: f64,
+    /// P₀ = ν₀(1 + 4G₀)𝒯₀ at the mesh, eq. (6.26); hydrostatics: = m_t.
+    pub pressure: f64,
+    /// Q₀ = −2k₀𝒯₀H₀ at the mesh from the column, eqs. (6.5), (6.6), (6.28).
+    pub energy_flux: f64,
+    /// The energy dissipated in the column, ∫Γ₀ dY; the global energy balance: = Q₀.
+    pub dissipated: f64,
+    /// λ₀ from the momentum balance (6.32) corrected.
+    pub lambda: f64,
+    /// The sieve's rates at (ν₀, w₀, λ₀), u = 0 (ṁ₁ of (6.34) is `rates.mass_flux`).
+    pub rates: MonosizedRates,
+    /// The energy residual (Q₀ from the column − Q₀ from (6.33)), relative to the gross
+    /// energy throughput |Q₀| + 𝓕 + 𝓓 + |Ẽ^T| + (3/2)ṁ₁w₀².
+    pub residual: f64,
+}
+
+/// One shot: the trajectory from the free surface and how it ended.
+#[derive(Debug, Clone)]
+pub struct Shot {
+    /// The trajectory in the depth z (states as in the module docs).
+    pub trajectory: Trajectory<N_STATE>,
+    /// How it ended.
+    pub stop: StopReason,
+    /// The free-surface temperature it started from.
+    pub w_top: f64,
+}
+
+/// The column ODE in the depth z (d/dz = −d/dY).
+struct Column<'a> {
+    model: &'a Model,
+    target: f64,
+}
+
+impl OdeSystem<N_STATE> for Column<'_> {
+    type Error = SieveError;
+
+    /// The dissipation integral is a quadrature (weight 0): the steps are the core's.
+    fn error_weights(&self) -> [f64; N_STATE] {
+        [1.0, 1.0, 1.0, 1.0, 0.0]
+    }
+
+    /// The hold-up integral runs from 0 to m_t: its absolute tolerance scales with
+    /// min(1, m_t) (as Chapter 4's, issue 9); the others are controlled absolutely.
+    fn atol_scales(&self) -> [f64; N_STATE] {
+        [1.0, 1.0, 1.0, self.target.min(1.0), 1.0]
+    }
+
+    fn rhs(&self, z: f64, y: &[f64; N_STATE]) -> Result<[f64; N_STATE], SieveError> {
+        let m = self.model;
+        let co = m.coefficients(z, y, self.target)?;
+        let (nu, gap) = (co.nu(), m.nu_m * co.t());
+        let w = y[1].exp();
+        let t = w * w;
+        let dnu = co.dnu0_dy_sieve(t, y[2])?;
+        let dh = co.dh0_dy_sieve(t, y[2], m.e)?;
+        let gamma = co.dissipation(w, m.e)?;
+        // dx/dν = ν_m/(ν(ν_m − ν)); d/dz = −d/dY.
+        Ok([-dnu * (m.nu_m / (nu * gap)), -y[2], -dh, nu, gamma])
+    }
+}
+
+impl Model {
+    /// Validates the scene and assembles the model.
+    ///
+    /// # Errors
+    /// The scene's errors ([`Scene::validate`], the vibration's [`SieveError::Vibration`]),
+    /// the closure's and the sieve rates'.
+    pub fn new(scene: &Scene) -> Result<Self, SieveError> {
+        scene.validate()?;
+        let closure = JenkinsRichman::new(scene.material.nu_m)?;
+        let e = Restitution::new(scene.material.e)?;
+        let vibration: Vibration = scene.vibration.to_vibration()?;
+        let spacings = scene.mesh.spacings()?;
+        let sieve = Monosized::new(
+            1.0 / spacings.0,
+            1.0 / spacings.1,
+            scene.material.e_w,
+            vibration,
+            DEFAULT_RULE,
+        )?;
+        let s = &scene.solver;
+        let preset = s.preset;
+        let rtol = s.rtol.unwrap_or(preset.rtol());
+        let dp = |rtol: f64| OdeConfig {
+            method: Method::DormandPrince {
+                rtol,
+                atol: rtol,
+                initial_step: None,
+                max_steps: 100_000,
+            },
+        };
+        let ode = dp(rtol);
+        let scan_rtol = SCAN_RTOL.max(rtol);
+        let scan_ode = dp(scan_rtol);
+        let mut scan = ScanConfig::preset(preset.solve());
+        scan.log = true;
+        if let Some(n) = s.scan_points {
+            scan.points = n;
+            scan.stride = scan.stride.min(n - 1).max(1);
+        }
+        let root = RootConfig::preset(preset.solve());
+        let ladder = (scan_rtol > rtol).then_some(Ladder { scan_rtol, rtol });
+        let w_range = (s.w_top_min, s.w_top_max);
+        let shooting = ShootingConfig::new(w_range, scan, root, ladder);
+        shooting.validate()?;
+        Ok(Model {
+            scene: scene.clone(),
+            closure,
+            nu_m: scene.material.nu_m,
+            e,
+            sieve,
+            spacings,
+            record: SolverRecord {
+                preset,
+                ode,
+                scan_ode,
+                w_range,
+                scan,
+                root,
+                check_tolerance: s.check_tolerance,
+            },
+            shooting,
+        })
+    }
+
+    /// The scene.
+    #[must_use]
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// The solver settings used.
+    #[must_use]
+    pub fn solver_record(&self) -> &SolverRecord {
+        &self.record
+    }
+
+    /// The mesh spacings (Δ_t, Δ_τ).
+    #[must_use]
+    pub fn spacings(&self) -> (f64, f64) {
+        self.spacings
+    }
+
+    /// The same model at hold-up `m_t` (a cheap update: nothing else changes).
+    ///
+    /// # Errors
+    /// [`SieveError::OutOfRange`] (`flow.m_t`).
+    pub fn with_holdup(&self, m_t: f64) -> Result<Model, SieveError> {
+        let mut m = self.clone();
+        m.scene.flow.m_t = m_t;
+        m.scene.validate()?;
+        Ok(m)
+    }
+
+    /// The closure at the state's logit, guarded against packing.
+    fn coefficients(&self, z: f64, y: &[f64; N_STATE], target: f64) -> Result<Coefficients, SieveError> {
+        self.closure
+            .eval_logit(y[0])
+            .ok()
+            .filter(|c| c.t() > PACKING_GUARD * 1e-3)
+            .ok_or(SieveError::ReachedPacking {
+                w_top: f64::NAN,
+                depth: z,
+                mass: y[3],
+                target,
+            })
+    }
+
+    /// The largest depth integrated from `w_top`: 100 times the depth an isothermal column at
+    /// w_top needs to hold m_t, w²·ln(1 + m_t/(ν_top w²)) + m_t/ν_m (+1), as in Chapter 4.
+    #[must_use]
+    pub fn max_depth(&self, w_top: f64) -> f64 {
+        let w2 = w_top * w_top;
+        let m = self.scene.flow.m_t;
+        let nu_top = self.scene.flow.nu_top;
+        100.0 * (w2 * (1.0 + m / (nu_top * w2)).ln() + m / self.nu_m + 1.0)
+    }
+
+    /// Integrates from the free surface at `w_top` down to the hold-up (the event m = m_t), to
+    /// the packing guard, to the dilution stop or to the depth limit; `store` keeps the dense
+    /// trajectory (profiles), else only the end point.
+    ///
+    /// # Errors
+    /// [`SieveError::OutOfRange`] (`w_top`), closure and solver errors.
+    pub fn shoot(&self, w_top: f64, ode: &OdeConfig, store: bool) -> Result<Shot, SieveError> {
+        if !(w_top.is_finite() && w_top > 0.0) {
+            return Err(SieveError::OutOfRange {
+                key: "w_top",
+                value: w_top,
+                range: "(0, inf)",
+            });
+        }
+        let target = self.scene.flow.m_t;
+        let nu_top = self.scene.flow.nu_top;
+        let x_top = (nu_top / (self.nu_m - nu_top)).ln();
+        let nu_low = DILUTION_FACTOR * nu_top;
+        let x_low = (nu_low / (self.nu_m - nu_low)).ln();
+        let y0 = [x_top, w_top.ln(), 0.0, 0.0, 0.0];
+        let system = Column { model: self, target };
+        let event = |_z: f64, y: &[f64; N_STATE]| (target - y[3]).min(X_GUARD - y[0]).min(y[0] - x_low);
+        let z_max = self.max_depth(w_top);
+        let run = if store { integrate } else { integrate_to_end };
+        let trajectory =
+            run(&system, 0.0, y0, z_max, ode, Some(&event)).map_err(|e| match SieveError::from(e) {
+                SieveError::ReachedPacking {
+                    depth, mass, target, ..
+                } => SieveError::ReachedPacking {
+                    w_top,
+                    depth,
+                    mass,
+                    target,
+                },
+                other => other,
+            })?;
+        let stop = match trajectory.event {
+            Some((_, y)) => {
+                let (a, b, c) = (target - y[3], X_GUARD - y[0], y[0] - x_low);
+                if a <= b && a <= c {
+                    StopReason::Target
+                } else if b <= c {
+                    StopReason::Packing
+                } else {
+                    StopReason::Diluted
+                }
+            }
+            None => StopReason::DepthLimit,
+        };
+        Ok(Shot {
+            trajectory,
+            stop,
+            w_top,
+        })
+    }
+
+    /// The base state of a shot that holds m_t, with λ₀ from (6.32) and the energy residual
+    /// of (6.33) (module docs).
+    ///
+    /// # Errors
+    /// [`SieveError::ReachedPacking`] / [`SieveError::HoldupNotReached`] for a shot that
+    /// stopped before m_t; [`SieveError::NegativeShielding`]; closure and rate errors.
+    pub fn base(&self, shot: &Shot) -> Result<BaseState, SieveError> {
+        let target = self.scene.flow.m_t;
+        let (Some(&z), Some(&y)) = (shot.trajectory.xs.last(), shot.trajectory.ys.last()) else {
+            return Err(SieveError::HoldupNotReached {
+                w_top: shot.w_top,
+                depth: 0.0,
+                mass: 0.0,
+                target,
+            });
+        };
+        match shot.stop {
+            StopReason::Target => {}
+            StopReason::Packing => {
+                return Err(SieveError::ReachedPacking {
+                    w_top: shot.w_top,
+                    depth: z,
+                    mass: y[3],
+                    target,
+                });
+            }
+            StopReason::Diluted | StopReason::DepthLimit => {
+                return Err(SieveError::HoldupNotReached {
+                    w_top: shot.w_top,
+                    depth: z,
+                    mass: y[3],
+                    target,
+                });
+            }
+        }
+        let co = self.coefficients(z, &y, target)?;
+        let nu = co.nu();
+        let w = y[1].exp();
+        let t = w * w;
+        let big_h = y[2];
+        let pressure = co.pressure(w)?;
+        let energy_flux = -2.0 * co.conductivity(t)? * t * big_h;
+        // (6.32) corrected: P₀ = λ₀ M^C(λ = 1) − M̃^T (M̃^T < 0: carried out through the holes).
+        let unit = self.sieve.rates(nu, w, 0.0, 0.0, 1.0)?;
+        let lambda = (pressure + unit.momentum_transport) / unit.momentum_collisional;
+        if !(lambda.is_finite() && lambda >= 0.0) {
+            return Err(SieveError::NegativeShielding {
+                lambda,
+                pressure,
+                transport: unit.momentum_transport,
+            });
+        }
+        let rates = self.sieve.rates(nu, w, 0.0, 0.0, lambda)?;
+        let gross = energy_flux.abs()
+            + rates.energy_supply.abs()
+            + rates.dissipation.abs()
+            + rates.energy_transport.abs()
+            + (1.5 * rates.mass_flux * t).abs();
+        let residual = if gross > 0.0 {
+            (energy_flux - rates.energy_flux) / gross
+        } else {
+            0.0
+        };
+        Ok(BaseState {
+            depth: z,
+            nu,
+            w,
+            big_h,
+            pressure,
+            energy_flux,
+            dissipated: y[4],
+            lambda,
+            rates,
+            residual,
+        })
+    }
+
+    /// The shooting residual at `w_top` with `ode` (no trajectory kept).
+    ///
+    /// # Errors
+    /// As [`Self::shoot`] and [`Self::base`].
+    pub fn residual(&self, w_top: f64, ode: &OdeConfig) -> Result<f64, SieveError> {
+        let shot = self.shoot(w_top, ode, false)?;
+        Ok(self.base(&shot)?.residual)
+    }
+}

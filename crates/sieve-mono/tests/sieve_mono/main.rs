@@ -1,0 +1,3 @@
+//! Integration tests of the Chapter 6 monosized sieving model.
+
+mod quasi;
