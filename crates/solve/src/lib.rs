@@ -15,13 +15,17 @@
 //! - [`newton`]: damped Newton's method for N equations in N unknowns (the two-unknown
 //!   shooting of chapter 7): finite-difference or analytic Jacobians, LU with a condition
 //!   check, Armijo backtracking, box bounds, scaled convergence test.
+//! - [`minimize`]: the extremum of a scalar f(x) on [a, b] (α_opt of Chapter 6): a coarse
+//!   scan for the best of several local extrema, then Brent's minimizer with its final bracket
+//!   reported, and an extremum at an end of the interval reported as such.
 //! - [`continuation`]: follows r(x, p) = 0 through folds and locates the folds.
 //! - [`march`]: error-controlled time marching of a quasi-steady state dm/dt = −ṁ(m) whose
 //!   every rate is a steady solve (eq. (6.35)), warm-started, with events (the time to reach
 //!   a hold-up) and a typed stop where the steady state ceases to exist.
 //!
 //! Every function takes a plain settings struct ([`ode::OdeConfig`], [`root::RootConfig`],
-//! [`newton::NewtonConfig`], [`continuation::ContinuationConfig`], [`march::MarchConfig`]) with
+//! [`newton::NewtonConfig`], [`continuation::ContinuationConfig`], [`march::MarchConfig`],
+//! [`minimize::MinimizeConfig`]) with
 //! `preset(`[`Preset`]`)` and `Default`, and returns a result that records the settings used
 //! and its cost, or a typed [`SolveError`].
 //!
@@ -62,6 +66,7 @@
 pub mod continuation;
 pub mod error;
 pub mod march;
+pub mod minimize;
 pub mod newton;
 pub mod ode;
 pub mod root;

@@ -4,6 +4,7 @@
 
 mod continuation;
 mod march;
+mod minimize;
 mod newton;
 mod ode;
 mod props;
