@@ -47,7 +47,7 @@ pub struct MinimizeConfig {
     /// variants). ≥ 3.
     pub scan_points: usize,
     /// Geometric spacing of the scan (for ranges over decades, e.g. α ∈ [0.05, 10]); needs
-    /// a > 0.
+    /// a > 0. Brent itself works in x; the `_from` variants ignore it.
     pub log: bool,
     /// Bound on the evaluations of f, scan included. ≥ `scan_points` + 1.
     pub max_evaluations: usize,
@@ -369,8 +369,9 @@ fn scan_then_brent<E, F: FnMut(f64) -> Result<f64, E>>(
     };
     let n = cfg.scan_points;
     let (la, lb) = if cfg.log { (a.ln(), b.ln()) } else { (a, b) };
-    let mut xs = Vec::with_capacity(n);
-    let mut gs = Vec::with_capacity(n);
+    // No capacity reserved from `scan_points`: the vectors grow with the evaluations done.
+    let (mut xs, mut gs) = (Vec::new(), Vec::new());
+    let mut best = 0;
     for i in 0..n {
         let t = la + (lb - la) * (i as f64 / (n - 1) as f64);
         // The ends exactly, so that `at_bound` reports a and b themselves.
@@ -380,14 +381,17 @@ fn scan_then_brent<E, F: FnMut(f64) -> Result<f64, E>>(
             _ if cfg.log => t.exp(),
             _ => t,
         };
-        let best = if i == 0 { a } else { xs[argmin(&gs)] };
-        gs.push(obj.eval(x, best)?);
+        let g = obj.eval(x, if i == 0 { a } else { xs[best] })?;
+        if i > 0 && g < gs[best] {
+            best = i;
+        }
+        gs.push(g);
         xs.push(x);
     }
     let scan_extrema = (0..n)
         .filter(|&i| (i == 0 || gs[i] < gs[i - 1]) && (i == n - 1 || gs[i] <= gs[i + 1]))
         .count();
-    let i = argmin(&gs);
+    let i = best;
     let done = |obj: &Objective<F>, x, gx, br, at| extremum(obj, (x, gx), br, at, scan_extrema, cfg);
     let start = if i == 0 || i == n - 1 {
         // The best sample is an end: probe the end interval by golden section towards the end
@@ -496,15 +500,4 @@ fn brent_from<E, F: FnMut(f64) -> Result<f64, E>>(
         }
     }
     Ok(extremum(&obj, (s.x, s.fx), (s.a, s.b), None, 0, cfg))
-}
-
-/// Index of the first smallest value.
-fn argmin(gs: &[f64]) -> usize {
-    let mut best = 0;
-    for (i, &g) in gs.iter().enumerate() {
-        if g < gs[best] {
-            best = i;
-        }
-    }
-    best
 }

@@ -50,10 +50,11 @@ fn noise(f_star: f64, f2: f64) -> f64 {
     (2.0 * 4.0 * f64::EPSILON * f_star.abs() / f2.abs()).sqrt()
 }
 
-/// Evaluation bound for a smooth extremum: the scan, plus twice the golden-section count
-/// from the first bracket (two grid intervals) to the stopping width 4·tol, plus 4 (the end
-/// probes and the final tol-sized steps). Brent's safeguard falls back to golden section, so
-/// parabolic steps can at most double that count on a smooth f.
+/// Evaluation bound checked here: the scan, plus twice the golden-section count from the
+/// first bracket (`width`) to the stopping width 4·tol, plus 4 (end probes and the final
+/// tol-sized steps). Brent's safeguard takes a golden step whenever a parabolic step is not
+/// under half the step before last, so the count stays near golden section's even where the
+/// parabolas do not help; the factor 2 is this suite's allowance, not a theorem.
 fn evaluation_bound(cfg: &MinimizeConfig, width: f64, x: f64) -> usize {
     let golden = ((width / (4.0 * tol(cfg, x))).ln() / (1.0 / 0.618_033_988_75_f64).ln()).ceil();
     cfg.scan_points + 2 * golden.max(0.0) as usize + 4
@@ -83,6 +84,31 @@ fn quadratic_minimum() {
         let e = minimize(ok(|x| x * x), -1.0, 2.0, &cfg).unwrap();
         within(&e, 0.0, 0.0);
         assert!(e.converged_to <= 4.0 * cfg.x_atol * (1.0 + 1e-6) + 8.0 * cfg.x_rtol * e.x.abs());
+    }
+}
+
+#[test]
+fn flat_and_kinked_minima() {
+    // (x − r)⁴ (f'' = 0: parabolas converge only linearly) and |x − r| (a kink): both
+    // exactly ordered in |x − r|, so no noise term.
+    let r = 0.3;
+    for p in PRESETS {
+        let cfg = MinimizeConfig::preset(p);
+        let width = 2.0 * 5.0 / (cfg.scan_points - 1) as f64;
+        let e = minimize(ok(|x| (x - r).powi(4)), -2.0, 3.0, &cfg).unwrap();
+        let k = minimize(ok(|x| (x - r).abs()), -2.0, 3.0, &cfg).unwrap();
+        println!(
+            "{p:?} quartic: error {:.1e}, {} evaluations; kink: error {:.1e}, {} evaluations",
+            (e.x - r).abs(),
+            e.evaluations,
+            (k.x - r).abs(),
+            k.evaluations
+        );
+        for e in [e, k] {
+            within(&e, r, 0.0);
+            assert_eq!(e.at_bound, None);
+            assert!(e.evaluations <= evaluation_bound(&cfg, width, r));
+        }
     }
 }
 
