@@ -8,6 +8,8 @@
 //!   corrected (`docs/errata.md`), on the verified rates of `boundary::sieve::monosized`.
 //! - [`quasi`]: every quasi-steady state at a hold-up (§6.3), its flow rate ṁ₁ (6.34) and
 //!   profiles, checked by hydrostatics and the global energy balance.
+//! - [`drain`]: draining histories m_t(t), ṁ(t) with error control (`solve::march`) and the
+//!   times t* to reach given hold-ups.
 //!
 //! ```
 //! use sieve_mono::{Model, Scene};
@@ -30,11 +32,13 @@
 //! # Ok::<(), sieve_mono::SieveError>(())
 //! ```
 
+pub mod drain;
 pub mod error;
 pub mod model;
 pub mod quasi;
 pub mod scene;
 
+pub use drain::{DrainHistory, HistoryPoint, HistoryStop};
 pub use error::SieveError;
 pub use model::{BaseState, Model, Shot, SolverRecord, StopReason};
 pub use quasi::{Profiles, QuasiSteady, QuasiSteadyStates, RootRecord};

@@ -93,8 +93,8 @@ impl QuasiSteady {
 
 /// The residual for `solve::shooting`: the scan's tolerance, an intermediate one, or the
 /// preset's.
-struct SieveShooting<'a> {
-    model: &'a Model,
+pub(crate) struct SieveShooting<'a> {
+    pub(crate) model: &'a Model,
 }
 
 impl SieveShooting<'_> {
@@ -195,7 +195,7 @@ impl Model {
     }
 
     /// A found root as a state, if its physics checks hold.
-    fn accept(&self, f: Found<(Shot, BaseState)>) -> Result<QuasiSteady, SieveError> {
+    pub(crate) fn accept(&self, f: Found<(Shot, BaseState)>) -> Result<QuasiSteady, SieveError> {
         let (shot, base) = f.shot;
         let m_t = self.scene.flow.m_t;
         let p_top = self

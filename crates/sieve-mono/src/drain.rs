@@ -1,0 +1,233 @@
+//! Draining histories (§6.3): dm_t/dt = −ṁ₁(m_t), each rate a quasi-steady solve at the
+//! current hold-up warm-started from the nearest solved state, integrated with error control
+//! by `solve::march` (instead of the fixed forward-Euler step of (6.35)); the times t* to reach
+//! given hold-ups located as events on the dense output.
+
+use solve::march::{MarchConfig, MarchEvent, QuasiSteady as MarchSystem, Stop, march};
+use solve::shooting::{self, NearFailure};
+
+use crate::SieveError;
+use crate::model::Model;
+use crate::quasi::{QuasiSteady, SieveShooting};
+
+/// One accepted point of a history: a quasi-steady state at the hold-up of that time.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HistoryPoint {
+    /// Time, in √(σ/g).
+    pub t: f64,
+    /// Hold-up m_t.
+    pub m_t: f64,
+    /// Flow rate ṁ₁ through the sieve.
+    pub m_dot: f64,
+    /// The state's free-surface temperature.
+    pub w_top: f64,
+    /// ν₀ at the mesh.
+    pub nu_base: f64,
+    /// w₀ at the mesh.
+    pub w_base: f64,
+    /// Height of the bed β.
+    pub depth: f64,
+}
+
+/// Why a history stopped.
+#[derive(Debug, Clone, PartialEq)]
+pub enum HistoryStop {
+    /// It reached the final hold-up.
+    Reached,
+    /// The quasi-steady state ceased to exist below the last accepted hold-up.
+    Ceased {
+        /// The last accepted time.
+        t: f64,
+        /// The last accepted hold-up.
+        m_t: f64,
+        /// Why the state at a lower hold-up could not be solved.
+        error: Box<SieveError>,
+    },
+    /// A budget of the march ran out, or its step fell below the minimum.
+    Budget {
+        /// Which (`max_steps`, `max_evaluations`, `min_step`, non-finite rate).
+        what: &'static str,
+        /// The last accepted time.
+        t: f64,
+    },
+}
+
+/// A draining history m_t(t), ṁ(t) from the scene's hold-up to `m_end`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DrainHistory {
+    /// The accepted points, from t = 0.
+    pub points: Vec<HistoryPoint>,
+    /// (m*, t*): the time each requested hold-up was reached (`None`: not reached before the
+    /// history stopped).
+    pub t_star: Vec<(f64, Option<f64>)>,
+    /// Why it stopped.
+    pub stop: HistoryStop,
+    /// Quasi-steady solves (rate evaluations, failed ones included).
+    pub solves: usize,
+    /// Accepted and rejected march steps.
+    pub steps: (usize, usize),
+    /// The march settings.
+    pub config: MarchConfig,
+}
+
+/// The rate system of the march: −ṁ₁ at each hold-up, warm-started in w_top.
+struct Drain<'a> {
+    model: &'a Model,
+}
+
+impl MarchSystem<1> for Drain<'_> {
+    type State = QuasiSteady;
+    type Error = SieveError;
+
+    fn rate(
+        &mut self,
+        _t: f64,
+        m: &[f64; 1],
+        warm: Option<&QuasiSteady>,
+    ) -> Result<([f64; 1], QuasiSteady), SieveError> {
+        let at = self.model.with_holdup(m[0])?;
+        let state = match warm {
+            Some(w) => at.solve_near(w.w_top).or_else(|_| at.unique_state())?,
+            None => at.unique_state()?,
+        };
+        Ok(([-state.m_dot], state))
+    }
+}
+
+impl Model {
+    /// The quasi-steady state nearest to a guess of w_top (a bracket search outward from
+    /// `w_guess`, `solve::shooting::root_near`, then the refinement and checks of
+    /// [`Model::solve`]): for histories and sweeps, where a neighbouring state is known.
+    ///
+    /// # Errors
+    /// [`SieveError::NoQuasiSteadyState`] when no sign change is found near the guess; the
+    /// root's rejection otherwise.
+    pub fn solve_near(&self, w_guess: f64) -> Result<QuasiSteady, SieveError> {
+        let (a, b) = self.shooting.range;
+        if !(w_guess.is_finite() && (a..=b).contains(&w_guess)) {
+            return Err(SieveError::OutOfRange {
+                key: "w_guess",
+                value: w_guess,
+                range: "[solver.w_top_min, solver.w_top_max]",
+            });
+        }
+        let problem = SieveShooting { model: self };
+        let found = shooting::root_near(&problem, w_guess, &self.shooting).map_err(|e| match e {
+            NearFailure::NoSignChange(n) => SieveError::NoQuasiSteadyState {
+                m_t: self.scene.flow.m_t,
+                w_min: n.reach.0,
+                w_max: n.reach.1,
+                points: n.points,
+                evaluated: n.evaluated,
+                r_first: n.residuals.0,
+                r_last: n.residuals.1,
+            },
+            NearFailure::Rejected { bracket, rejection } => SieveError::AllRejected {
+                m_t: self.scene.flow.m_t,
+                rejected: vec![(bracket, rejection)],
+            },
+        })?;
+        self.accept(found)
+    }
+
+    /// The one quasi-steady state at the scene's hold-up ([`Model::solve`]); the nearest to
+    /// the middle of the log range if there were several.
+    ///
+    /// # Errors
+    /// As [`Model::solve`].
+    pub fn unique_state(&self) -> Result<QuasiSteady, SieveError> {
+        let mut states = self.solve()?.states;
+        // `solve` returns at least one state or an error.
+        Ok(states.swap_remove(0))
+    }
+
+    /// The draining history from the scene's hold-up down to `m_end` (< `flow.m_t`), with the
+    /// times t* at which it reaches each of `t_star_at` (hold-ups in (m_end, flow.m_t)),
+    /// integrated by `solve::march` with `cfg` (its rtol, atol control the hold-up m_t(t)).
+    ///
+    /// # Errors
+    /// [`SieveError::OutOfRange`] for `m_end` not below the hold-up (or below 1e-3) or a
+    /// t* hold-up outside (m_end, m_t); the initial state's error; invalid march settings.
+    pub fn drain(&self, m_end: f64, t_star_at: &[f64], cfg: &MarchConfig) -> Result<DrainHistory, SieveError> {
+        let m0 = self.scene.flow.m_t;
+        if !(m_end.is_finite() && m_end >= 1e-3 && m_end < m0) {
+            return Err(SieveError::OutOfRange {
+                key: "m_end",
+                value: m_end,
+                range: "[1e-3, flow.m_t)",
+            });
+        }
+        for &m in t_star_at {
+            if !(m.is_finite() && m > m_end && m < m0) {
+                return Err(SieveError::OutOfRange {
+                    key: "t_star_at",
+                    value: m,
+                    range: "(m_end, flow.m_t)",
+                });
+            }
+        }
+        let end = move |_t: f64, m: &[f64; 1]| m[0] - m_end;
+        let marks: Vec<Box<dyn Fn(f64, &[f64; 1]) -> f64>> = t_star_at
+            .iter()
+            .map(|&ms| Box::new(move |_t: f64, m: &[f64; 1]| m[0] - ms) as Box<dyn Fn(f64, &[f64; 1]) -> f64>)
+            .collect();
+        let mut events = vec![MarchEvent { g: &end, terminal: true }];
+        events.extend(marks.iter().map(|g| MarchEvent {
+            g: g.as_ref(),
+            terminal: false,
+        }));
+        let mut system = Drain { model: self };
+        let h = march(&mut system, 0.0, [m0], f64::INFINITY, cfg, &events, &[]).map_err(SieveError::from)?;
+        let stop = match h.stop {
+            Stop::End | Stop::Event { .. } => HistoryStop::Reached,
+            Stop::Ceased { t, m, error } => HistoryStop::Ceased {
+                t,
+                m_t: m[0],
+                error: Box::new(error),
+            },
+            Stop::NonFinite { t, .. } => HistoryStop::Budget { what: "non-finite rate", t },
+            Stop::MaxSteps { t, .. } => HistoryStop::Budget { what: "max_steps", t },
+            Stop::MaxEvaluations { t, .. } => HistoryStop::Budget {
+                what: "max_evaluations",
+                t,
+            },
+            Stop::StepSizeTooSmall { t, .. } => HistoryStop::Budget { what: "min_step", t },
+        };
+        let t_star = t_star_at
+            .iter()
+            .enumerate()
+            .map(|(i, &ms)| (ms, h.events.iter().find(|e| e.index == i + 1).map(|e| e.t)))
+            .collect();
+        let points = h
+            .points
+            .iter()
+            .map(|p| HistoryPoint {
+                t: p.t,
+                m_t: p.m[0],
+                m_dot: p.state.m_dot,
+                w_top: p.state.w_top,
+                nu_base: p.state.base.nu,
+                w_base: p.state.base.w,
+                depth: p.state.base.depth,
+            })
+            .collect();
+        let mut t_end_point = None;
+        if let Some(e) = h.events.iter().find(|e| e.index == 0) {
+            t_end_point = Some(e.t);
+        }
+        let mut t_star: Vec<(f64, Option<f64>)> = t_star;
+        if let Some(t) = t_end_point {
+            t_star.push((m_end, Some(t)));
+        } else {
+            t_star.push((m_end, None));
+        }
+        Ok(DrainHistory {
+            points,
+            t_star,
+            stop,
+            solves: h.info.evaluations,
+            steps: (h.info.steps, h.info.rejected),
+            config: h.info.config,
+        })
+    }
+}
