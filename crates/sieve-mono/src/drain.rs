@@ -57,8 +57,8 @@ pub enum HistoryStop {
 pub struct DrainHistory {
     /// The accepted points, from t = 0.
     pub points: Vec<HistoryPoint>,
-    /// (m*, t*): the time each requested hold-up was reached (`None`: not reached before the
-    /// history stopped).
+    /// (m*, t*): the time each requested hold-up was reached, in the order requested, then
+    /// the final hold-up `m_end` (`None`: not reached before the history stopped).
     pub t_star: Vec<(f64, Option<f64>)>,
     /// Why it stopped.
     pub stop: HistoryStop,
@@ -69,6 +69,9 @@ pub struct DrainHistory {
     /// The march settings.
     pub config: MarchConfig,
 }
+
+/// The crossing function g(m) = m − m* of a hold-up m* whose time t* is wanted.
+type MarkFn = Box<dyn Fn(f64, &[f64; 1]) -> f64>;
 
 /// The rate system of the march: −ṁ₁ at each hold-up, warm-started in w_top.
 struct Drain<'a> {
@@ -148,7 +151,12 @@ impl Model {
     /// # Errors
     /// [`SieveError::OutOfRange`] for `m_end` not below the hold-up (or below 1e-3) or a
     /// t* hold-up outside (m_end, m_t); the initial state's error; invalid march settings.
-    pub fn drain(&self, m_end: f64, t_star_at: &[f64], cfg: &MarchConfig) -> Result<DrainHistory, SieveError> {
+    pub fn drain(
+        &self,
+        m_end: f64,
+        t_star_at: &[f64],
+        cfg: &MarchConfig,
+    ) -> Result<DrainHistory, SieveError> {
         let m0 = self.scene.flow.m_t;
         if !(m_end.is_finite() && m_end >= 1e-3 && m_end < m0) {
             return Err(SieveError::OutOfRange {
@@ -167,11 +175,15 @@ impl Model {
             }
         }
         let end = move |_t: f64, m: &[f64; 1]| m[0] - m_end;
-        let marks: Vec<Box<dyn Fn(f64, &[f64; 1]) -> f64>> = t_star_at
+        // One crossing function per t* hold-up: g(m) = m − m*.
+        let marks: Vec<MarkFn> = t_star_at
             .iter()
-            .map(|&ms| Box::new(move |_t: f64, m: &[f64; 1]| m[0] - ms) as Box<dyn Fn(f64, &[f64; 1]) -> f64>)
+            .map(|&ms| Box::new(move |_t: f64, m: &[f64; 1]| m[0] - ms) as MarkFn)
             .collect();
-        let mut events = vec![MarchEvent { g: &end, terminal: true }];
+        let mut events = vec![MarchEvent {
+            g: &end,
+            terminal: true,
+        }];
         events.extend(marks.iter().map(|g| MarchEvent {
             g: g.as_ref(),
             terminal: false,
@@ -185,7 +197,10 @@ impl Model {
                 m_t: m[0],
                 error: Box::new(error),
             },
-            Stop::NonFinite { t, .. } => HistoryStop::Budget { what: "non-finite rate", t },
+            Stop::NonFinite { t, .. } => HistoryStop::Budget {
+                what: "non-finite rate",
+                t,
+            },
             Stop::MaxSteps { t, .. } => HistoryStop::Budget { what: "max_steps", t },
             Stop::MaxEvaluations { t, .. } => HistoryStop::Budget {
                 what: "max_evaluations",
@@ -211,16 +226,9 @@ impl Model {
                 depth: p.state.base.depth,
             })
             .collect();
-        let mut t_end_point = None;
-        if let Some(e) = h.events.iter().find(|e| e.index == 0) {
-            t_end_point = Some(e.t);
-        }
+        // The final hold-up is the terminal event 0: its time, or not reached.
         let mut t_star: Vec<(f64, Option<f64>)> = t_star;
-        if let Some(t) = t_end_point {
-            t_star.push((m_end, Some(t)));
-        } else {
-            t_star.push((m_end, None));
-        }
+        t_star.push((m_end, h.events.iter().find(|e| e.index == 0).map(|e| e.t)));
         Ok(DrainHistory {
             points,
             t_star,

@@ -1,3 +1,4 @@
 //! Integration tests of the Chapter 6 monosized sieving model.
 
+mod drain;
 mod quasi;
