@@ -3,7 +3,8 @@
 //! by `solve::march` (instead of the fixed forward-Euler step of (6.35)); the times t* to reach
 //! given hold-ups located as events on the dense output.
 
-use solve::march::{MarchConfig, MarchEvent, QuasiSteady as MarchSystem, Stop, march};
+use solve::march::{History, MarchConfig, MarchEvent, QuasiSteady as MarchSystem, Stop, march};
+use solve::minimize::MinimizeConfig;
 use solve::shooting::{self, NearFailure};
 
 use crate::SieveError;
@@ -27,6 +28,8 @@ pub struct HistoryPoint {
     pub w_base: f64,
     /// Height of the bed β.
     pub depth: f64,
+    /// The vibration intensity used, where the history chose it (α_opt, Fig 6.13).
+    pub alpha: Option<f64>,
 }
 
 /// Why a history stopped.
@@ -72,6 +75,36 @@ pub struct DrainHistory {
 
 /// The crossing function g(m) = m − m* of a hold-up m* whose time t* is wanted.
 type MarkFn = Box<dyn Fn(f64, &[f64; 1]) -> f64>;
+
+/// The rate system of the optimal-vibration march: at each hold-up, α_opt (warm-started
+/// from the nearest solved state's α) and −ṁ₁ there.
+struct OptimalDrain<'a> {
+    model: &'a Model,
+    range: (f64, f64),
+    cfg: MinimizeConfig,
+}
+
+impl MarchSystem<1> for OptimalDrain<'_> {
+    type State = (QuasiSteady, f64);
+    type Error = SieveError;
+
+    fn rate(
+        &mut self,
+        _t: f64,
+        m: &[f64; 1],
+        warm: Option<&(QuasiSteady, f64)>,
+    ) -> Result<([f64; 1], (QuasiSteady, f64)), SieveError> {
+        let at = self.model.with_holdup(m[0])?;
+        let opt = match warm {
+            Some((_, alpha)) => at
+                .optimum_alpha_near(self.range, *alpha, &self.cfg)
+                .or_else(|_| at.optimum_alpha(self.range, &self.cfg))?,
+            None => at.optimum_alpha(self.range, &self.cfg)?,
+        };
+        let state = at.with_alpha(opt.value)?.unique_state()?;
+        Ok(([-state.m_dot], (state, opt.value)))
+    }
+}
 
 /// The rate system of the march: −ṁ₁ at each hold-up, warm-started in w_top.
 struct Drain<'a> {
@@ -157,6 +190,52 @@ impl Model {
         t_star_at: &[f64],
         cfg: &MarchConfig,
     ) -> Result<DrainHistory, SieveError> {
+        let mut system = Drain { model: self };
+        self.run_history(&mut system, m_end, t_star_at, cfg, |s: &QuasiSteady| (s, None))
+    }
+
+    /// The draining history when the vibration intensity follows α_opt(m_t) at every instant
+    /// (Fig 6.13): each rate maximizes ṁ₁ over α ∈ `range` ([`Model::optimum_alpha`], then
+    /// warm-started from the nearest solved α), with the scene's V_t², V_n², V_τ². Each point
+    /// records the α used.
+    ///
+    /// # Errors
+    /// As [`Self::drain`]; [`SieveError::KeyChoice`] for a harmonic vibration.
+    pub fn drain_optimal(
+        &self,
+        m_end: f64,
+        t_star_at: &[f64],
+        cfg: &MarchConfig,
+        range: (f64, f64),
+        opt: &MinimizeConfig,
+    ) -> Result<DrainHistory, SieveError> {
+        let mut system = OptimalDrain {
+            model: self,
+            range,
+            cfg: *opt,
+        };
+        self.run_history(
+            &mut system,
+            m_end,
+            t_star_at,
+            cfg,
+            |(s, a): &(QuasiSteady, f64)| (s, Some(*a)),
+        )
+    }
+
+    /// The march of a history and its points, for any rate system whose state holds a
+    /// quasi-steady state (and the α it used, if it chose one).
+    fn run_history<Q>(
+        &self,
+        system: &mut Q,
+        m_end: f64,
+        t_star_at: &[f64],
+        cfg: &MarchConfig,
+        view: impl Fn(&Q::State) -> (&QuasiSteady, Option<f64>),
+    ) -> Result<DrainHistory, SieveError>
+    where
+        Q: MarchSystem<1, Error = SieveError>,
+    {
         let m0 = self.scene.flow.m_t;
         if !(m_end.is_finite() && m_end >= 1e-3 && m_end < m0) {
             return Err(SieveError::OutOfRange {
@@ -188,8 +267,8 @@ impl Model {
             g: g.as_ref(),
             terminal: false,
         }));
-        let mut system = Drain { model: self };
-        let h = march(&mut system, 0.0, [m0], f64::INFINITY, cfg, &events, &[]).map_err(SieveError::from)?;
+        let h: History<1, Q::State, SieveError> =
+            march(system, 0.0, [m0], f64::INFINITY, cfg, &events, &[]).map_err(SieveError::from)?;
         let stop = match h.stop {
             Stop::End | Stop::Event { .. } => HistoryStop::Reached,
             Stop::Ceased { t, m, error } => HistoryStop::Ceased {
@@ -216,14 +295,18 @@ impl Model {
         let points = h
             .points
             .iter()
-            .map(|p| HistoryPoint {
-                t: p.t,
-                m_t: p.m[0],
-                m_dot: p.state.m_dot,
-                w_top: p.state.w_top,
-                nu_base: p.state.base.nu,
-                w_base: p.state.base.w,
-                depth: p.state.base.depth,
+            .map(|p| {
+                let (q, alpha) = view(&p.state);
+                HistoryPoint {
+                    t: p.t,
+                    m_t: p.m[0],
+                    m_dot: q.m_dot,
+                    w_top: q.w_top,
+                    nu_base: q.base.nu,
+                    w_base: q.base.w,
+                    depth: q.base.depth,
+                    alpha,
+                }
             })
             .collect();
         // The final hold-up is the terminal event 0: its time, or not reached.

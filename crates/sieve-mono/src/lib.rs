@@ -10,6 +10,8 @@
 //!   profiles, checked by hydrostatics and the global energy balance.
 //! - [`drain`]: draining histories m_t(t), ṁ(t) with error control (`solve::march`) and the
 //!   times t* to reach given hold-ups.
+//! - [`optimum`]: the vibration intensity α_opt and the degree of normal vibration V_n² that
+//!   maximize ṁ₁ (`solve::minimize`).
 //!
 //! ```
 //! use sieve_mono::{Model, Scene};
@@ -35,11 +37,13 @@
 pub mod drain;
 pub mod error;
 pub mod model;
+pub mod optimum;
 pub mod quasi;
 pub mod scene;
 
 pub use drain::{DrainHistory, HistoryPoint, HistoryStop};
 pub use error::SieveError;
 pub use model::{BaseState, Model, Shot, SolverRecord, StopReason};
+pub use optimum::Optimum;
 pub use quasi::{Profiles, QuasiSteady, QuasiSteadyStates, RootRecord};
 pub use scene::Scene;

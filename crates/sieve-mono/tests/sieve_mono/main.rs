@@ -1,4 +1,5 @@
 //! Integration tests of the Chapter 6 monosized sieving model.
 
 mod drain;
+mod optimum;
 mod quasi;
