@@ -162,6 +162,11 @@ impl Monosized {
         Ok(out)
     }
 
+    /// The boundary this adapter evaluates (for the first-order rates of `first_order`).
+    pub(super) fn sieve(&self) -> &SieveBoundary {
+        &self.sieve
+    }
+
     /// Quasi-steady boundary values at Φ = 0 (u = 0, no gradient), eqs. (6.32)–(6.34)
     /// corrected, at ν₀, w₀, λ₀: the rates of [`Monosized::rates`] there.
     pub fn quasi_steady(&self, nu0: f64, w0: f64, lambda0: f64) -> Result<QuasiSteady, BoundaryError> {

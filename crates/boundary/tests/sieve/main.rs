@@ -2,5 +2,6 @@
 
 mod agreement;
 mod errata;
+mod first_order;
 mod monosized;
 mod props;
