@@ -439,3 +439,42 @@ fn first_order_rejects_bad_input() {
         Err(BoundaryError::NotRepresentable { .. })
     ));
 }
+
+/// The default rule (GL16) against the adaptive rule for the first-order rates, including the
+/// new 1/σ_s integrals of the 𝒯₁ terms, in the corners where GL16 is least accurate for the
+/// zeroth-order rates (`docs/parts/sieve.md`, "Default rule"): R → −1 (B_NN = 0, 𝒯₀ small) and
+/// R ≫ 1 (vertical vibration, 𝒯₀ small). Measured values in docs/parts/sieve.md.
+#[test]
+fn default_rule_vs_adaptive_first_order() {
+    // (B, w₀, allowed relative deviation, on the zeroth-order rate's size × 0.3, the largest
+    // relative perturbation). Rule: 10× the deviation measured when this rule was checked
+    // (docs/parts/sieve.md: 3.7e-16 → round-off 1e-14 there, 2.0e-10, 4.1e-8, 3.0e-10); the
+    // test guards the documented accuracy against regressions, it does not derive it.
+    let cases = [
+        ([0.5, 2.0, 0.5], 1.0, 1e-14),
+        ([2.0, 0.0, 0.5], 0.3, 2e-9),
+        ([2.0, 0.0, 0.5], 0.1, 4e-7),
+        ([0.0, 3.0, 0.0], 0.0316, 3e-9),
+    ];
+    for (b, w, allowed) in cases {
+        let z = ZerothOrder {
+            nu: 0.4,
+            w,
+            lambda: 1.1,
+        };
+        let gl = Monosized::new(0.6, 0.8, E_W, diag(b), DEFAULT_RULE).unwrap();
+        let ad = Monosized::new(0.6, 0.8, E_W, diag(b), ADAPTIVE).unwrap();
+        let mut worst = 0.0f64;
+        for p in perturbations(&z) {
+            let (x, y) = (gl.first_order(&z, &p).unwrap(), ad.first_order(&z, &p).unwrap());
+            let s = scales(&y.zeroth);
+            let rho = 0.3;
+            let (fx, fy) = (first(&x), first(&y));
+            for k in 0..11 {
+                worst = worst.max((fx[k] - fy[k]).abs() / (rho * s[k]));
+            }
+        }
+        println!("GL16 vs adaptive, first order, B = {b:?}, w0 = {w}: worst {worst:e}");
+        assert!(worst <= allowed, "B = {b:?}, w0 = {w}: {worst:e}");
+    }
+}

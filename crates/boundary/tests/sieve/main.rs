@@ -3,5 +3,6 @@
 mod agreement;
 mod errata;
 mod first_order;
+mod first_order_errata;
 mod monosized;
 mod props;
