@@ -36,11 +36,12 @@
 //! (𝒯₀ + B_pp) dR/d𝒯₀ = −R). With the open area f = (1 − r_t)(1 − r_τ), s₀² = T₀ + B_NN,
 //! q = T₀/s₀² and Φ₁ = −u₁/(√2 s₀) ((6.12) at first order):
 //!
-//! * ṁ₁ = f[(ν₁s₀ + ν₀𝒯₁/(2s₀))/√(2π) − ν₀u₁/2] (the linearisation of (6.11));
+//! * δṁ = f[(ν₁s₀ + ν₀𝒯₁/(2s₀))/√(2π) − ν₀u₁/2], the linearisation of (6.11) (written δṁ
+//!   because the text's ṁ₁ is the flow rate (6.34) at the zeroth-order state, here ṁ₀);
 //! * M̃₁^T (A2.9) = −(f/2)[ν₀𝒯₁ + ν₁T₀ + 2ν₀T₀Φ₁/√π] (correct as printed);
 //! * Ẽ₁^T (A2.13) = f/(2√(2π))[ν₁T₀s₀(3 + q) + ν₀𝒯₁s₀(3 + 7q/2 − q²/2)] − (3/4)fν₀T₀u₁;
 //! * P₁ = M₁^C − M̃₁^T, eq. (6.57) corrected;
-//! * Q₁ = −M₀^C u₁ + 𝓕₁ − 𝓓₁ − Ẽ₁^T + (3/2)(ṁ₁T₀ + ṁ₀𝒯₁), eq. (6.58) corrected.
+//! * Q₁ = −M₀^C u₁ + 𝓕₁ − 𝓓₁ − Ẽ₁^T + (3/2)(δṁ T₀ + ṁ₀𝒯₁), eq. (6.58) corrected.
 //!
 //! ```
 //! use boundary::sieve::{DEFAULT_RULE, monosized::Monosized};
@@ -95,7 +96,8 @@ pub struct Perturbation {
 /// defined in the module documentation), and the zeroth-order rates they correct.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FirstOrderRates {
-    /// ṁ₁, the linearisation of (6.11) (the corrected flow rate is ṁ₀ + ṁ₁).
+    /// δṁ, the linearisation of (6.11): the corrected flow rate is ṁ₀ + δṁ, with ṁ₀ =
+    /// `zeroth.mass_flux` (the text's ṁ₁ of (6.34)).
     pub mass_flux: f64,
     /// M̃₁^T, eq. (A2.9).
     pub momentum_transport: f64,
@@ -115,7 +117,7 @@ pub struct FirstOrderRates {
     pub energy_transport: f64,
     /// P₁ = M₁^C − M̃₁^T, the pressure the momentum balance requires, eq. (6.57) corrected.
     pub pressure: f64,
-    /// Q₁ = −M₀^C u₁ + 𝓕₁ − 𝓓₁ − Ẽ₁^T + (3/2)(ṁ₁𝒯₀ + ṁ₀𝒯₁), eq. (6.58) corrected.
+    /// Q₁ = −M₀^C u₁ + 𝓕₁ − 𝓓₁ − Ẽ₁^T + (3/2)(δṁ 𝒯₀ + ṁ₀𝒯₁), eq. (6.58) corrected.
     pub energy_flux: f64,
     /// The zeroth-order rates at (ν₀, w₀, u = 0, ∂u/∂Y = 0, λ₀), eqs. (6.32)–(6.34) corrected.
     pub zeroth: MonosizedRates,
@@ -302,7 +304,7 @@ impl Monosized {
         out.momentum_collisional = out.momentum_by_fibre[0] + out.momentum_by_fibre[1];
         out.energy_supply = out.energy_supply_by_fibre[0] + out.energy_supply_by_fibre[1];
         out.dissipation = out.dissipation_by_fibre[0] + out.dissipation_by_fibre[1];
-        // Transport (A2.9), (A2.13) and ṁ₁: the monosized species always passes (r < 1).
+        // Transport (A2.9), (A2.13) and δṁ: the monosized species always passes (r < 1).
         let (t0, f) = (zeroth.w * zeroth.w, sp.open);
         let s0 = (t0 + b[1][1]).sqrt();
         let q = t0 / (s0 * s0);

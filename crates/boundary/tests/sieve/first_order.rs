@@ -306,6 +306,15 @@ fn first_order_is_derivative_of_defining_integrals() {
                     });
                     let s = scales(&got.zeroth);
                     let g = first(&got);
+                    if (r_t, b) == (0.6, [0.4, 3.2, 0.9]) && z == zeroth_states()[0] {
+                        // The numbers quoted in docs/errata.md.
+                        for k in 0..9 {
+                            println!(
+                                "{p:?} {}: closed {:.10e}, defining {:.10e}",
+                                NAMES[k], g[k], want.value[k]
+                            );
+                        }
+                    }
                     for k in 0..9 {
                         let delta = REF_EVAL_REL * s[k];
                         let bound = want.truncation[k] + want.noise_gain * delta;
