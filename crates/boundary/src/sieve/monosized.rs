@@ -13,6 +13,9 @@
 //! therefore the Chapter 5 ones, in the normalisation of the defining integral (5.18): the
 //! printed (6.16), (6.20), (6.21) are 1/(2π) of this, while (6.32) uses 1/π.
 //!
+//! The first-order corrections of §6.4 and Appendix 2, the linearisation of [`Monosized::rates`]
+//! about the zeroth-order state, are [`Monosized::first_order`] ([`super::first_order`]).
+//!
 //! ```
 //! use boundary::sieve::{monosized::Monosized, DEFAULT_RULE};
 //! use boundary::Vibration;
