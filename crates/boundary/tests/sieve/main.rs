@@ -2,5 +2,7 @@
 
 mod agreement;
 mod errata;
+mod first_order;
+mod first_order_errata;
 mod monosized;
 mod props;
