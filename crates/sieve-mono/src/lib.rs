@@ -10,6 +10,8 @@
 //!   profiles, checked by hydrostatics and the global energy balance.
 //! - [`drain`]: draining histories m_t(t), ṁ(t) with error control (`solve::march`) and the
 //!   times t* to reach given hold-ups.
+//! - [`velocity`]: the mean velocity u₁(Y) of (6.36)–(6.37) corrected, from an accurate
+//!   ∂P₀/∂m_t.
 //! - [`optimum`]: the vibration intensity α_opt and the degree of normal vibration V_n² that
 //!   maximize ṁ₁ (`solve::minimize`).
 //!
@@ -40,6 +42,7 @@ pub mod model;
 pub mod optimum;
 pub mod quasi;
 pub mod scene;
+pub mod velocity;
 
 pub use drain::{DrainHistory, HistoryPoint, HistoryStop};
 pub use error::SieveError;
@@ -47,3 +50,4 @@ pub use model::{BaseState, Model, Shot, SolverRecord, StopReason};
 pub use optimum::Optimum;
 pub use quasi::{Profiles, QuasiSteady, QuasiSteadyStates, RootRecord};
 pub use scene::Scene;
+pub use velocity::VelocityProfile;

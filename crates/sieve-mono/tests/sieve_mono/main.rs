@@ -3,3 +3,4 @@
 mod drain;
 mod optimum;
 mod quasi;
+mod velocity;
