@@ -127,6 +127,14 @@ pub enum SieveError {
         /// Each bracket and why.
         rejected: Vec<solve::shooting::Rejected<SieveError>>,
     },
+    /// The first-order problem (§6.4) could not be solved.
+    #[error("first-order correction (section 6.4): {reason}: {value:e}")]
+    FirstOrder {
+        /// Why.
+        reason: &'static str,
+        /// The value concerned (a height, or the last residual).
+        value: f64,
+    },
     /// A root was found but a physics check refused it.
     #[error("the state at w_top = {w_top} fails {check}: {value:e} > {tolerance:e}")]
     CheckFailed {

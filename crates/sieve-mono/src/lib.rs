@@ -38,6 +38,7 @@
 
 pub mod drain;
 pub mod error;
+pub mod first;
 pub mod model;
 pub mod optimum;
 pub mod quasi;
@@ -46,8 +47,9 @@ pub mod velocity;
 
 pub use drain::{DrainHistory, HistoryPoint, HistoryStop};
 pub use error::SieveError;
+pub use first::Corrected;
 pub use model::{BaseState, Model, Shot, SolverRecord, StopReason};
 pub use optimum::Optimum;
 pub use quasi::{Profiles, QuasiSteady, QuasiSteadyStates, RootRecord};
 pub use scene::Scene;
-pub use velocity::VelocityProfile;
+pub use velocity::{Derivatives, Sensitivity, VelocityProfile};

@@ -39,6 +39,98 @@ pub struct VelocityProfile {
 /// accurate preset's noise ~ 1e-12/h).
 const REL_STEP: f64 = 1e-3;
 
+/// Derivatives with respect to the hold-up at fixed height: Richardson-extrapolated central
+/// differences between four quasi-steady states at m_t ± h, m_t ± h/2, solved at the accurate
+/// preset (module docs).
+#[derive(Debug, Clone)]
+pub struct Sensitivity {
+    /// The states at m_t − h, m_t + h, m_t − h/2, m_t + h/2.
+    states: [QuasiSteady; 4],
+    /// The step h.
+    pub step: f64,
+    nu_m: f64,
+}
+
+/// ∂/∂m_t at one height, each with its error estimate |D(h/2) − D(h)|/3.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Derivatives {
+    /// ∂P₀/∂m_t (the hold-up above Y).
+    pub pressure: f64,
+    /// Its error estimate.
+    pub pressure_error: f64,
+    /// ∂ν₀/∂m_t.
+    pub nu: f64,
+    /// ∂𝒯₀/∂m_t.
+    pub temperature: f64,
+}
+
+impl Sensitivity {
+    /// The four perturbed states around `state` (a state of `model`).
+    ///
+    /// # Errors
+    /// The perturbed solves' errors (e.g. a hold-up at the end of the accepted range).
+    pub fn new(model: &Model, state: &QuasiSteady) -> Result<Self, SieveError> {
+        let m_t = model.scene.flow.m_t;
+        let h = REL_STEP * m_t;
+        let mut accurate = model.scene.clone();
+        accurate.solver.preset = PresetName::Accurate;
+        accurate.solver.rtol = None;
+        let base = Model::new(&accurate)?;
+        let solve_at = |m: f64| -> Result<QuasiSteady, SieveError> {
+            let at = base.with_holdup(m)?;
+            at.solve_near(state.w_top).or_else(|_| at.unique_state())
+        };
+        Ok(Sensitivity {
+            states: [
+                solve_at(m_t - h)?,
+                solve_at(m_t + h)?,
+                solve_at(m_t - 0.5 * h)?,
+                solve_at(m_t + 0.5 * h)?,
+            ],
+            step: h,
+            nu_m: model.nu_m,
+        })
+    }
+
+    /// The lowest free surface of the perturbed states: the derivatives exist below it.
+    #[must_use]
+    pub fn top(&self) -> f64 {
+        self.states
+            .iter()
+            .map(|s| s.base.depth)
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// The derivatives at height `y` (`None` above [`Self::top`]).
+    #[must_use]
+    pub fn at(&self, y: f64) -> Option<Derivatives> {
+        let mut v = [[0.0; 3]; 4];
+        for (k, s) in self.states.iter().enumerate() {
+            let z = s.base.depth - y;
+            if z < 0.0 {
+                return None;
+            }
+            let st = s.shot().trajectory.at(z)?;
+            let nu = self.nu_m / (1.0 + (-st[0]).exp());
+            let w = st[1].exp();
+            v[k] = [st[3], nu, w * w];
+        }
+        let h = self.step;
+        let rich = |i: usize| {
+            let d1 = (v[1][i] - v[0][i]) / (2.0 * h);
+            let d2 = (v[3][i] - v[2][i]) / h;
+            (d2 + (d2 - d1) / 3.0, (d2 - d1).abs() / 3.0)
+        };
+        let (pressure, pressure_error) = rich(0);
+        Some(Derivatives {
+            pressure,
+            pressure_error,
+            nu: rich(1).0,
+            temperature: rich(2).0,
+        })
+    }
+}
+
 impl Model {
     /// u₁(Y) of `state` (a quasi-steady state of this model) on `n` heights uniform from the
     /// mesh to the free surface (module docs).
@@ -54,42 +146,14 @@ impl Model {
                 range: "[2, 100000]",
             });
         }
-        let m_t = self.scene.flow.m_t;
-        let h = REL_STEP * m_t;
-        let mut accurate = self.scene.clone();
-        accurate.solver.preset = PresetName::Accurate;
-        accurate.solver.rtol = None;
-        let base = Model::new(&accurate)?;
-        // The four perturbed states, each warm-started from `state`'s w_top.
-        let solve_at = |m: f64| -> Result<QuasiSteady, SieveError> {
-            let at = base.with_holdup(m)?;
-            at.solve_near(state.w_top).or_else(|_| at.unique_state())
-        };
-        let states = [
-            solve_at(m_t - h)?,
-            solve_at(m_t + h)?,
-            solve_at(m_t - 0.5 * h)?,
-            solve_at(m_t + 0.5 * h)?,
-        ];
-        // The hold-up above height Y of a state: m(z) at depth z = β − Y.
-        let above = |s: &QuasiSteady, y: f64| -> Option<f64> {
-            let z = s.base.depth - y;
-            if z < 0.0 {
-                return None;
-            }
-            s.shot().trajectory.at(z).map(|st| st[3])
-        };
-        let top = states
-            .iter()
-            .map(|s| s.base.depth)
-            .fold(state.base.depth, f64::min);
-        let nu_m = self.nu_m;
+        let sens = Sensitivity::new(self, state)?;
+        let top = sens.top().min(state.base.depth);
         let mut out = VelocityProfile {
             y: Vec::with_capacity(n),
             u: Vec::with_capacity(n),
             dp_dm: Vec::with_capacity(n),
             dp_dm_error: Vec::with_capacity(n),
-            step: h,
+            step: sens.step,
         };
         for i in 0..n {
             let y = if i == n - 1 {
@@ -97,20 +161,13 @@ impl Model {
             } else {
                 top * i as f64 / (n - 1) as f64
             };
-            let p: Vec<f64> = match states.iter().map(|s| above(s, y)).collect::<Option<Vec<f64>>>() {
-                Some(p) => p,
-                None => continue,
-            };
-            let d1 = (p[1] - p[0]) / (2.0 * h);
-            let d2 = (p[3] - p[2]) / h;
-            let d = d2 + (d2 - d1) / 3.0;
-            let Some((nu, _)) = state.at(y, nu_m) else {
+            let (Some(d), Some((nu, _))) = (sens.at(y), state.at(y, self.nu_m)) else {
                 continue;
             };
             out.y.push(y);
-            out.dp_dm.push(d);
-            out.dp_dm_error.push((d2 - d1).abs() / 3.0);
-            out.u.push(-state.m_dot * d / nu);
+            out.dp_dm.push(d.pressure);
+            out.dp_dm_error.push(d.pressure_error);
+            out.u.push(-state.m_dot * d.pressure / nu);
         }
         Ok(out)
     }

@@ -1,6 +1,7 @@
 //! Integration tests of the Chapter 6 monosized sieving model.
 
 mod drain;
+mod first;
 mod optimum;
 mod quasi;
 mod velocity;

@@ -1,0 +1,331 @@
+//! First-order corrections (§6.4, Appendix 2): the linear problem for P₁, 𝒯₁, Q₁ and ν₁ on the
+//! quasi-steady state, with the finite depth L, and the corrected flow rate.
+//!
+//! The equations, with dm_t/dt = −ṁ₁ (the text's +ṁ₁ ∂/∂m_t in (6.44), (6.50) has the sign of
+//! (6.36), corrected as there; `docs/errata.md`), upward in Y from the mesh:
+//! - P₁' = −ν₁ (6.43);
+//! - 𝒯₁' = (−2k₁𝒯₀H₀ − Q₁)/k₀ (6.48);
+//! - Q₁' = (3/2)ν₀(ṁ₁ ∂𝒯₀/∂m_t − 2u₁𝒯₀H₀) − P₀u₁' − Γ₁ (6.50) corrected;
+//! - ν₁ from (6.46), k₁ from (6.49), Γ₁ the linearisation of (6.7),
+//!   (24(1−e)w₀/√π)[(G₀ + ν₀G₀')𝒯₀ν₁ + (3/2)ν₀G₀𝒯₁] ((6.51) is printed with k₁'s factor
+//!   𝓜₀/(2𝒯₀) on 𝒯₁);
+//! - u₁ = −(ṁ₁/ν₀)∂P₀/∂m_t and u₁' from it (`velocity`), ∂P₀/∂m_t, ∂ν₀/∂m_t, ∂𝒯₀/∂m_t from
+//!   [`Sensitivity`].
+//!
+//! At the mesh, P₁(0) = 0 (6.55); the momentum condition (6.57) corrected, P₁ = M₁^C − M̃₁^T,
+//! fixes λ₁ (P₁ at the sieve is linear in λ₁), and the energy condition (6.58) corrected gives
+//! Q₁(0) (`boundary::sieve::first_order`). The integration stops at the height L where
+//! P₀ + P₁ = 0 (6.54); the unknown 𝒯₁(0) is found by secant iteration until Q₀(L) + Q₁(L) = 0
+//! (6.56), as the text does by Newton–Raphson. The corrected flow rate is (6.11) at
+//! ν₀ + ν₁, 𝒯₀ + 𝒯₁, u₁ and λ₀ + λ₁ at the mesh.
+
+use boundary::sieve::first_order::{Perturbation, ZerothOrder};
+use kinetic::Coefficients;
+use solve::ode::{Method, OdeConfig, OdeSystem, integrate};
+
+use crate::SieveError;
+use crate::model::{Model, N_STATE};
+use crate::quasi::QuasiSteady;
+use crate::velocity::Sensitivity;
+
+/// The zeroth-order fields and their hold-up derivatives at one height.
+struct Fields {
+    co: Coefficients,
+    nu: f64,
+    w: f64,
+    t: f64,
+    big_h: f64,
+    pressure: f64,
+    u: f64,
+    du: f64,
+    dt_dm: f64,
+}
+
+/// The first-order problem on one quasi-steady state.
+struct FirstOrder<'a> {
+    model: &'a Model,
+    state: &'a QuasiSteady,
+    sens: &'a Sensitivity,
+}
+
+const SQRT_PI: f64 = 1.772_453_850_905_516;
+
+impl FirstOrder<'_> {
+    fn fields(&self, y: f64) -> Result<Fields, SieveError> {
+        let m = self.model;
+        let z = self.state.base.depth - y;
+        let st: [f64; N_STATE] = self.state.shot().trajectory.at(z).ok_or(SieveError::OutOfRange {
+            key: "Y",
+            value: y,
+            range: "[0, depth]",
+        })?;
+        let co = m.closure.eval_logit(st[0])?;
+        let nu = co.nu();
+        let w = st[1].exp();
+        let t = w * w;
+        let big_h = st[2];
+        let d = self.sens.at(y).ok_or(SieveError::OutOfRange {
+            key: "Y",
+            value: y,
+            range: "below the perturbed states' free surfaces",
+        })?;
+        let m_dot = self.state.m_dot;
+        let dnu = co.dnu0_dy_sieve(t, big_h)?;
+        let u = -m_dot * d.pressure / nu;
+        // u₁' with d(∂P₀/∂m_t)/dY = −∂ν₀/∂m_t.
+        let du = m_dot * (d.nu / nu + d.pressure * dnu / (nu * nu));
+        Ok(Fields {
+            pressure: co.pressure(w)?,
+            co,
+            nu,
+            w,
+            t,
+            big_h,
+            u,
+            du,
+            dt_dm: d.temperature,
+        })
+    }
+
+    /// ν₁ from (6.46), k₁ from (6.49), Γ₁ from the linearised (6.7), at the fields `f`.
+    fn algebraic(&self, f: &Fields, p1: f64, t1: f64) -> Result<(f64, f64, f64), SieveError> {
+        let co = &f.co;
+        let g = co.g();
+        let e = co.e()?.value;
+        let g0 = co.g0();
+        let g2m = co.g2_m();
+        let one_4g = 1.0 + 4.0 * g.value;
+        let mu = 8.0 * f.nu * g.value * f.w / (5.0 * SQRT_PI);
+        let nu1 = (3.0 * (p1 - f.nu * one_4g * t1) + mu * (5.0 + 4.0 * e) * f.du)
+            / (3.0 * f.t * (one_4g + 4.0 * f.nu * g.slope));
+        // νG𝓜 = G²𝓜/g₀ and its slope in ν.
+        let ngm = g2m.value / g0.value;
+        let dngm = (g2m.slope * g0.value - g2m.value * g0.slope) / (g0.value * g0.value);
+        let k1 = 4.0 * f.w / SQRT_PI * (dngm * nu1 + ngm * t1 / (2.0 * f.t));
+        let one_minus_e = self.model.e.one_minus();
+        let gamma1 = 24.0 * one_minus_e * f.w / SQRT_PI
+            * ((g.value + f.nu * g.slope) * f.t * nu1 + 1.5 * f.nu * g.value * t1);
+        Ok((nu1, k1, gamma1))
+    }
+}
+
+impl OdeSystem<3> for FirstOrder<'_> {
+    type Error = SieveError;
+
+    fn rhs(&self, y: f64, s: &[f64; 3]) -> Result<[f64; 3], SieveError> {
+        let f = self.fields(y)?;
+        let (p1, t1, q1) = (s[0], s[1], s[2]);
+        let (nu1, k1, gamma1) = self.algebraic(&f, p1, t1)?;
+        let k0 = f.co.conductivity(f.t)?;
+        let dp1 = -nu1;
+        let dt1 = (-2.0 * k1 * f.t * f.big_h - q1) / k0;
+        let dq1 = 1.5 * f.nu * (self.state.m_dot * f.dt_dm - 2.0 * f.u * f.t * f.big_h)
+            - f.pressure * f.du
+            - gamma1;
+        Ok([dp1, dt1, dq1])
+    }
+}
+
+/// One shot of the secant iteration on 𝒯₁(0).
+struct Trial {
+    residual: f64,
+    depth: f64,
+    nu1: f64,
+    lambda1: f64,
+    /// δṁ.
+    dm: f64,
+    /// ṁ₀.
+    m0: f64,
+    profile: Vec<[f64; 4]>,
+}
+
+/// The first-order corrected state (§6.4).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Corrected {
+    /// The corrected height L of the bed (P₀ + P₁ = 0 there, (6.54)).
+    pub depth: f64,
+    /// 𝒯₁(0), the shooting unknown.
+    pub t1_base: f64,
+    /// ν₁(0).
+    pub nu1_base: f64,
+    /// λ₁ from (6.57) corrected.
+    pub lambda1: f64,
+    /// The corrected flow rate: (6.11) at ν₀ + ν₁, 𝒯₀ + 𝒯₁, u₁, λ₀ + λ₁ at the mesh.
+    pub m_dot: f64,
+    /// The first-order flow rate ṁ₀ + δṁ (the linearisation of (6.11)).
+    pub m_dot_linear: f64,
+    /// (ṁ − ṁ₀)/ṁ₀: how large the correction is.
+    pub correction: f64,
+    /// The energy condition at L, (Q₀ + Q₁)(L)/|Q₀(0)|, at the accepted 𝒯₁(0).
+    pub residual: f64,
+    /// Secant iterations on 𝒯₁(0).
+    pub iterations: usize,
+    /// The corrected profiles: Y, ν₀ + ν₁, w = √(𝒯₀ + 𝒯₁), P₀ + P₁, up to L.
+    pub profile: Vec<[f64; 4]>,
+}
+
+impl Model {
+    /// The first-order corrections of `state` (a quasi-steady state of this model): the
+    /// problem of the module docs, 𝒯₁(0) by secant iteration to `tol` in the energy condition
+    /// (relative to |Q₀(0)|), at most `max_iterations`.
+    ///
+    /// # Errors
+    /// [`SieveError::OutOfRange`] for bad settings; [`SieveError::FirstOrder`] when the
+    /// integration does not reach P₀ + P₁ = 0 or the iteration does not converge; the
+    /// perturbed solves', closure and rate errors.
+    pub fn first_order(
+        &self,
+        state: &QuasiSteady,
+        tol: f64,
+        max_iterations: usize,
+    ) -> Result<Corrected, SieveError> {
+        if !(tol.is_finite() && (1e-14..=1e-2).contains(&tol)) {
+            return Err(SieveError::OutOfRange {
+                key: "first_order.tolerance",
+                value: tol,
+                range: "[1e-14, 1e-2]",
+            });
+        }
+        if !(1..=200).contains(&max_iterations) {
+            return Err(SieveError::OutOfRange {
+                key: "first_order.max_iterations",
+                value: max_iterations as f64,
+                range: "[1, 200]",
+            });
+        }
+        let sens = Sensitivity::new(self, state)?;
+        let problem = FirstOrder {
+            model: self,
+            state,
+            sens: &sens,
+        };
+        let top = sens.top().min(state.base.depth);
+        let f0 = problem.fields(0.0)?;
+        let q0_base = state.base.energy_flux;
+        let zeroth = ZerothOrder {
+            nu: state.base.nu,
+            w: state.base.w,
+            lambda: state.base.lambda,
+        };
+        let rtol = match self.record.ode.method {
+            Method::DormandPrince { rtol, .. } => rtol,
+            Method::Rk4 { .. } => 1e-9,
+        };
+        let ode = OdeConfig {
+            method: Method::DormandPrince {
+                rtol,
+                atol: rtol * (state.base.pressure.abs() + q0_base.abs()).max(1e-300),
+                initial_step: None,
+                max_steps: 100_000,
+            },
+        };
+        // One shot from 𝒯₁(0) = τ: the boundary values, the integration to L, the residual.
+        let shot = |tau: f64| -> Result<Trial, SieveError> {
+            let (nu1, _, _) = problem.algebraic(&f0, 0.0, tau)?;
+            let pert = |lambda: f64| Perturbation {
+                nu: nu1,
+                temperature: tau,
+                lambda,
+                u: f0.u,
+                dudy: f0.du,
+            };
+            let r0 = self.sieve.first_order(&zeroth, &pert(0.0))?;
+            let r1 = self.sieve.first_order(&zeroth, &pert(1.0))?;
+            let lambda1 = -r0.pressure / (r1.pressure - r0.pressure);
+            let r = self.sieve.first_order(&zeroth, &pert(lambda1))?;
+            let y0 = [0.0, tau, r.energy_flux];
+            let event = |y: f64, s: &[f64; 3]| match problem.fields(y) {
+                Ok(f) => f.pressure + s[0],
+                Err(_) => f64::NAN,
+            };
+            let traj = integrate(&problem, 0.0, y0, top, &ode, Some(&event)).map_err(SieveError::from)?;
+            let Some((l, s)) = traj.event else {
+                return Err(SieveError::FirstOrder {
+                    reason: "the corrected pressure P0 + P1 does not vanish below the free surface",
+                    value: top,
+                });
+            };
+            let fl = problem.fields(l)?;
+            let q0_l = -2.0 * fl.co.conductivity(fl.t)? * fl.t * fl.big_h;
+            let residual = (q0_l + s[2]) / q0_base.abs().max(f64::MIN_POSITIVE);
+            let profile = traj
+                .xs
+                .iter()
+                .zip(&traj.ys)
+                .filter_map(|(&y, s)| {
+                    let f = problem.fields(y).ok()?;
+                    let (n1, _, _) = problem.algebraic(&f, s[0], s[1]).ok()?;
+                    Some([y, f.nu + n1, (f.t + s[1]).max(0.0).sqrt(), f.pressure + s[0]])
+                })
+                .collect();
+            Ok(Trial {
+                residual,
+                depth: l,
+                nu1,
+                lambda1,
+                dm: r.mass_flux,
+                m0: r.zeroth.mass_flux,
+                profile,
+            })
+        };
+        // Secant on τ: the problem is linear in τ but for the dependence of L. The second
+        // start is ṁ₁𝒯₀(0), the size of a first-order temperature. A trial whose corrected
+        // pressure does not vanish below the free surface (a τ far from the root, with P₁ > 0
+        // at the top) is pulled halfway back towards the last good one, at most 30 times.
+        let (mut a, mut b) = (0.0, state.m_dot * f0.t);
+        let mut ra = shot(a)?.residual;
+        let mut out = shot(b)?;
+        let mut iterations = 2;
+        let mut retreats = 0;
+        while out.residual.abs() > tol && iterations < max_iterations {
+            let denom = out.residual - ra;
+            if denom == 0.0 || !denom.is_finite() {
+                break;
+            }
+            let mut c = b - out.residual * (b - a) / denom;
+            let next = loop {
+                iterations += 1;
+                match shot(c) {
+                    Ok(r) => break r,
+                    Err(SieveError::FirstOrder { .. }) if retreats < 30 && iterations < max_iterations => {
+                        retreats += 1;
+                        c = 0.5 * (b + c);
+                    }
+                    Err(e) => return Err(e),
+                }
+            };
+            a = b;
+            ra = out.residual;
+            b = c;
+            out = next;
+        }
+        let Trial {
+            residual,
+            depth,
+            nu1: nu1_base,
+            lambda1,
+            dm,
+            m0,
+            profile,
+        } = out;
+        let full = self.sieve.rates(
+            state.base.nu + nu1_base,
+            (f0.t + b).max(0.0).sqrt(),
+            f0.u,
+            f0.du,
+            state.base.lambda + lambda1,
+        )?;
+        Ok(Corrected {
+            depth,
+            t1_base: b,
+            nu1_base,
+            lambda1,
+            m_dot: full.mass_flux,
+            m_dot_linear: m0 + dm,
+            correction: (full.mass_flux - m0) / m0,
+            residual,
+            iterations,
+            profile,
+        })
+    }
+}

@@ -1,0 +1,75 @@
+//! First-order corrections (§6.4): the conditions at both ends, the finite height L, and the
+//! corrections' order: proportional to the flow rate, so that they vanish as Δ → 1⁺.
+
+use sieve_mono::{Model, Scene, SieveError};
+
+fn scene(delta: f64, alpha: f64, m_t: f64) -> Scene {
+    toml::from_str(&format!(
+        "[material]\ne = 0.9\ne_w = 0.9\n[mesh]\ndelta = {delta}\n[vibration.statistical]\nalpha = {alpha}\n[flow]\nm_t = {m_t}\n"
+    ))
+    .unwrap()
+}
+
+#[test]
+fn the_corrected_state_meets_its_conditions_at_both_ends() {
+    let model = Model::new(&scene(1.2, 1.0, 4.0)).unwrap();
+    let s = model.unique_state().unwrap();
+    let c = model.first_order(&s, 1e-10, 30).unwrap();
+    // (6.56) at L, to the secant's tolerance.
+    assert!(c.residual.abs() <= 1e-10, "{c:?}");
+    // (6.54): the corrected pressure vanishes at L, below the zeroth-order free surface
+    // (Figs 6.1, 6.2: the corrected solution has a finite height).
+    let last = c.profile.last().unwrap();
+    assert!(
+        (last[0] - c.depth).abs() < 1e-9 && last[3].abs() < 1e-9 * s.base.pressure,
+        "{last:?}"
+    );
+    assert!(
+        c.depth < s.base.depth,
+        "L = {} vs beta = {}",
+        c.depth,
+        s.base.depth
+    );
+    // (6.55): at the mesh the corrected pressure is still the hold-up.
+    let first = c.profile[0];
+    assert_eq!(first[0], 0.0);
+    assert!(
+        (first[3] - s.base.pressure).abs() < 1e-12 * s.base.pressure,
+        "{first:?}"
+    );
+    // The corrected flow rate by the full (6.11) and by its linearisation agree to second
+    // order in the correction.
+    assert!(
+        (c.m_dot - c.m_dot_linear).abs() < 10.0 * c.correction.powi(2) * s.m_dot,
+        "{c:?}"
+    );
+}
+
+#[test]
+fn the_corrections_are_first_order_in_the_flow_rate() {
+    // Every first-order field is proportional to ṁ₁, so the relative correction of the flow
+    // rate divided by ṁ₁ barely changes while ṁ₁ falls a hundredfold as the holes close.
+    let mut ratios = Vec::new();
+    for delta in [1.2, 1.1, 1.05, 1.02] {
+        let model = Model::new(&scene(delta, 1.0, 4.0)).unwrap();
+        let s = model.unique_state().unwrap();
+        let c = model.first_order(&s, 1e-10, 30).unwrap();
+        assert!(c.correction > 0.0, "delta {delta}: {c:?}");
+        ratios.push(c.correction / s.m_dot);
+    }
+    for r in &ratios {
+        assert!((r / ratios[0] - 1.0).abs() < 0.05, "{ratios:?}");
+    }
+}
+
+#[test]
+fn bad_first_order_settings_are_refused() {
+    let model = Model::new(&scene(1.1, 1.0, 4.0)).unwrap();
+    let s = model.unique_state().unwrap();
+    for (tol, it) in [(0.0, 10), (1.0, 10), (1e-9, 0), (1e-9, 1000)] {
+        assert!(
+            matches!(model.first_order(&s, tol, it), Err(SieveError::OutOfRange { .. })),
+            "{tol} {it}"
+        );
+    }
+}
