@@ -4,4 +4,5 @@ mod drain;
 mod first;
 mod optimum;
 mod quasi;
+mod spacings;
 mod velocity;
