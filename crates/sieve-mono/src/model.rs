@@ -77,6 +77,32 @@ pub struct Model {
     pub(crate) spacings: (f64, f64),
     pub(crate) record: SolverRecord,
     pub(crate) shooting: ShootingConfig,
+    pub(crate) conditions_at: ConditionsAt,
+}
+
+/// Where the sieve's conditions are evaluated (the text is ambiguous: "at the sieve", and
+/// "x + σN/2" in the derivation of Chapter 5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ConditionsAt {
+    /// At the mesh plane Y = 0: the column holding m_t ends there (the default, the reading
+    /// this crate implements).
+    #[default]
+    Mesh,
+    /// At the centres of the particles touching the mesh, Y = ½: the column ends there, and
+    /// the layer 0 ≤ Y < ½ below the centres holds ½ν₀ of the hold-up (ν extended at its value
+    /// at the centres), so the column above holds m_t − ½ν₀.
+    Centres,
+}
+
+impl ConditionsAt {
+    /// The height of the evaluation plane above the mesh.
+    #[must_use]
+    pub fn height(self) -> f64 {
+        match self {
+            ConditionsAt::Mesh => 0.0,
+            ConditionsAt::Centres => 0.5,
+        }
+    }
 }
 
 /// How a shot ended.
@@ -95,8 +121,12 @@ pub enum StopReason {
 /// The state at the bottom of a column that holds m_t, and the sieve's balances there.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BaseState {
-    /// The depth of the column, β (the height of the free surface above the mesh).
+    /// The height of the free surface above the mesh, β (the column's depth, plus ½ when the
+    /// conditions are evaluated at the particle centres).
     pub depth: f64,
+    /// The hold-up below the evaluation plane (0 at the mesh; ½ν₀ at the centres): the column
+    /// holds m_t minus this.
+    pub layer: f64,
     /// ν₀ at the mesh.
     pub nu: f64,
     /// w₀ at the mesh.
@@ -224,7 +254,23 @@ impl Model {
                 check_tolerance: s.check_tolerance,
             },
             shooting,
+            conditions_at: ConditionsAt::Mesh,
         })
+    }
+
+    /// The same model with the sieve's conditions evaluated at `at` ([`ConditionsAt`]).
+    #[must_use]
+    pub fn with_conditions_at(&self, at: ConditionsAt) -> Model {
+        Model {
+            conditions_at: at,
+            ..self.clone()
+        }
+    }
+
+    /// Where the sieve's conditions are evaluated.
+    #[must_use]
+    pub fn conditions_at(&self) -> ConditionsAt {
+        self.conditions_at
     }
 
     /// The scene.
@@ -301,7 +347,18 @@ impl Model {
         let x_low = (nu_low / (self.nu_m - nu_low)).ln();
         let y0 = [x_top, w_top.ln(), 0.0, 0.0, 0.0];
         let system = Column { model: self, target };
-        let event = |_z: f64, y: &[f64; N_STATE]| (target - y[3]).min(X_GUARD - y[0]).min(y[0] - x_low);
+        // The hold-up the column itself must hold: m_t, less the contact layer below the
+        // centres when the conditions are evaluated there (½ν at the column's end).
+        let nu_m = self.nu_m;
+        let layer = move |x: f64| match self.conditions_at {
+            ConditionsAt::Mesh => 0.0,
+            ConditionsAt::Centres => 0.5 * nu_m / (1.0 + (-x).exp()),
+        };
+        let event = |_z: f64, y: &[f64; N_STATE]| {
+            (target - y[3] - layer(y[0]))
+                .min(X_GUARD - y[0])
+                .min(y[0] - x_low)
+        };
         let z_max = self.max_depth(w_top);
         let run = if store { integrate } else { integrate_to_end };
         let trajectory =
@@ -318,7 +375,7 @@ impl Model {
             })?;
         let stop = match trajectory.event {
             Some((_, y)) => {
-                let (a, b, c) = (target - y[3], X_GUARD - y[0], y[0] - x_low);
+                let (a, b, c) = (target - y[3] - layer(y[0]), X_GUARD - y[0], y[0] - x_low);
                 if a <= b && a <= c {
                     StopReason::Target
                 } else if b <= c {
@@ -400,7 +457,11 @@ impl Model {
             0.0
         };
         Ok(BaseState {
-            depth: z,
+            depth: z + self.conditions_at.height(),
+            layer: match self.conditions_at {
+                ConditionsAt::Mesh => 0.0,
+                ConditionsAt::Centres => 0.5 * nu,
+            },
             nu,
             w,
             big_h,

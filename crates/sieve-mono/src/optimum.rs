@@ -60,7 +60,7 @@ impl Model {
     pub fn with_vibration(&self, v: StatisticalVibration) -> Result<Model, SieveError> {
         let mut scene = self.scene.clone();
         scene.vibration = VibrationSpec::Statistical(v);
-        Model::new(&scene)
+        Ok(Model::new(&scene)?.with_conditions_at(self.conditions_at))
     }
 
     /// The same scene with the statistical vibration's intensity α.

@@ -86,7 +86,10 @@ impl QuasiSteady {
         if !(0.0..=zb).contains(&y) {
             return None;
         }
-        let s = self.shot.trajectory.at(zb - y)?;
+        // Below the evaluation plane (the centres' reading), the layer has the column's end
+        // values.
+        let end = self.shot.trajectory.xs.last().copied().unwrap_or(0.0);
+        let s = self.shot.trajectory.at((zb - y).min(end))?;
         Some((nu_m / (1.0 + (-s[0]).exp()), s[1].exp()))
     }
 }
@@ -203,7 +206,8 @@ impl Model {
             .eval(self.scene.flow.nu_top)
             .and_then(|c| c.pressure(f.x))
             .map_err(SieveError::from)?;
-        let hydrostatic_residual = (base.pressure - p_top - m_t).abs() / m_t;
+        // The column holds m_t less the layer below the evaluation plane.
+        let hydrostatic_residual = (base.pressure - p_top - (m_t - base.layer)).abs() / m_t;
         let surface_pressure = p_top / m_t;
         // Relative to the gross energy throughput at the sieve, so that it stays defined as
         // e → 1 (no dissipation: Q₀ = ∫Γ₀ = 0, while the sieve still supplies and dissipates).

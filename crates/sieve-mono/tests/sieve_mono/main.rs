@@ -4,5 +4,6 @@ mod drain;
 mod first;
 mod optimum;
 mod quasi;
+mod reading;
 mod spacings;
 mod velocity;
