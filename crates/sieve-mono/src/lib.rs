@@ -39,6 +39,7 @@
 pub mod drain;
 pub mod error;
 pub mod first;
+pub mod flux;
 pub mod model;
 pub mod optimum;
 pub mod quasi;
@@ -48,6 +49,7 @@ pub mod velocity;
 pub use drain::{DrainHistory, HistoryPoint, HistoryStop};
 pub use error::SieveError;
 pub use first::Corrected;
+pub use flux::{Effusion, FluxLaw};
 pub use model::{BaseState, ConditionsAt, Model, Shot, SolverRecord, StopReason};
 pub use optimum::Optimum;
 pub use quasi::{Profiles, QuasiSteady, QuasiSteadyStates, RootRecord};

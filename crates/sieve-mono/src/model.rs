@@ -78,6 +78,7 @@ pub struct Model {
     pub(crate) record: SolverRecord,
     pub(crate) shooting: ShootingConfig,
     pub(crate) conditions_at: ConditionsAt,
+    pub(crate) flux: std::sync::Arc<dyn crate::flux::FluxLaw>,
 }
 
 /// Where the sieve's conditions are evaluated (the text is ambiguous: "at the sieve", and
@@ -255,7 +256,23 @@ impl Model {
             },
             shooting,
             conditions_at: ConditionsAt::Mesh,
+            flux: std::sync::Arc::new(crate::flux::Effusion),
         })
+    }
+
+    /// The same model with the mass-flux law `law` ([`crate::flux`]).
+    #[must_use]
+    pub fn with_flux_law(&self, law: std::sync::Arc<dyn crate::flux::FluxLaw>) -> Model {
+        Model {
+            flux: law,
+            ..self.clone()
+        }
+    }
+
+    /// The name of the mass-flux law.
+    #[must_use]
+    pub fn flux_law(&self) -> &'static str {
+        self.flux.name()
     }
 
     /// The same model with the sieve's conditions evaluated at `at` ([`ConditionsAt`]).
@@ -264,6 +281,15 @@ impl Model {
         Model {
             conditions_at: at,
             ..self.clone()
+        }
+    }
+
+    /// This model's conditions and flux law on `other` (a model rebuilt from an edited scene).
+    pub(crate) fn carry_to(&self, other: Model) -> Model {
+        Model {
+            conditions_at: self.conditions_at,
+            flux: self.flux.clone(),
+            ..other
         }
     }
 

@@ -60,7 +60,7 @@ impl Model {
     pub fn with_vibration(&self, v: StatisticalVibration) -> Result<Model, SieveError> {
         let mut scene = self.scene.clone();
         scene.vibration = VibrationSpec::Statistical(v);
-        Ok(Model::new(&scene)?.with_conditions_at(self.conditions_at))
+        Ok(self.carry_to(Model::new(&scene)?))
     }
 
     /// The same scene with the statistical vibration's intensity α.

@@ -21,8 +21,11 @@ pub struct QuasiSteady {
     pub w_top: f64,
     /// The state at the mesh and the sieve's balances.
     pub base: BaseState,
-    /// ṁ₁, eq. (6.34) corrected: the flow rate through the sieve, in ρ_p σ √(gσ) per unit area.
+    /// ṁ₁: the flow rate through the sieve by the model's flux law (effusion, eq. (6.34)
+    /// corrected, by default; [`crate::flux`]), in ρ_p σ √(gσ) per unit area.
     pub m_dot: f64,
+    /// The name of the flux law that gave `m_dot`.
+    pub flux_law: &'static str,
     /// The root: bracket, error estimate, evaluations.
     pub root: RootRecord,
     /// |P₀(0) − P₀(β) − m_t|/m_t: hydrostatics, (6.24) integrated (the accuracy of the
@@ -245,7 +248,8 @@ impl Model {
         }
         Ok(QuasiSteady {
             w_top: f.x,
-            m_dot: base.rates.mass_flux,
+            m_dot: self.flux.mass_flux(&base, m_t),
+            flux_law: self.flux.name(),
             base,
             root: RootRecord {
                 bracket: f.bracket,

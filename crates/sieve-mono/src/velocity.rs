@@ -75,7 +75,7 @@ impl Sensitivity {
         let mut accurate = model.scene.clone();
         accurate.solver.preset = PresetName::Accurate;
         accurate.solver.rtol = None;
-        let base = Model::new(&accurate)?.with_conditions_at(model.conditions_at);
+        let base = model.carry_to(Model::new(&accurate)?);
         let solve_at = |m: f64| -> Result<QuasiSteady, SieveError> {
             let at = base.with_holdup(m)?;
             at.solve_near(state.w_top).or_else(|_| at.unique_state())

@@ -2,6 +2,7 @@
 
 mod drain;
 mod first;
+mod flux;
 mod optimum;
 mod quasi;
 mod reading;
