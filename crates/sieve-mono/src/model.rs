@@ -138,7 +138,8 @@ pub struct BaseState {
     pub pressure: f64,
     /// Q₀ = −2k₀𝒯₀H₀ at the mesh from the column, eqs. (6.5), (6.6), (6.28).
     pub energy_flux: f64,
-    /// The energy dissipated in the column, ∫Γ₀ dY; the global energy balance: = Q₀.
+    /// The energy dissipated in the column, ∫Γ₀ dY (full shots only: 0 in a residual-only
+    /// shot); the global energy balance: = Q₀.
     pub dissipated: f64,
     /// λ₀ from the momentum balance (6.32) corrected.
     pub lambda: f64,
@@ -164,6 +165,9 @@ pub struct Shot {
 struct Column<'a> {
     model: &'a Model,
     target: f64,
+    /// Integrate the dissipation ∫Γ dz (the full shot's energy balance); residual-only shots
+    /// skip it (a quadrature: the other components' steps are the same either way).
+    dissipation: bool,
 }
 
 impl OdeSystem<N_STATE> for Column<'_> {
@@ -185,10 +189,16 @@ impl OdeSystem<N_STATE> for Column<'_> {
         let co = m.coefficients(z, y, self.target)?;
         let (nu, gap) = (co.nu(), m.nu_m * co.t());
         let w = y[1].exp();
-        let t = w * w;
-        let dnu = co.dnu0_dy_sieve(t, y[2])?;
-        let dh = co.dh0_dy_sieve(t, y[2], m.e)?;
-        let gamma = co.dissipation(w, m.e)?;
+        // (6.29) corrected and (6.30) are (4.9) and (4.12) at φ = 0, S/P = 0 (χ² = 3(1−e)/𝓜):
+        // the fused kernels of `kinetic` (the same values as `dh0_dy_sieve`, `dnu0_dy_sieve`,
+        // tested there), the inputs validated once.
+        let slopes = co.core_slopes(w, y[2], 1.0, m.e, 0.0)?;
+        let (dnu, dh) = (slopes.dnu_dy, slopes.dh_dy);
+        let gamma = if self.dissipation {
+            co.dissipation(w, m.e)?
+        } else {
+            0.0
+        };
         // dx/dν = ν_m/(ν(ν_m − ν)); d/dz = −d/dY.
         Ok([-dnu * (m.nu_m / (nu * gap)), -y[2], -dh, nu, gamma])
     }
@@ -372,7 +382,11 @@ impl Model {
         let nu_low = DILUTION_FACTOR * nu_top;
         let x_low = (nu_low / (self.nu_m - nu_low)).ln();
         let y0 = [x_top, w_top.ln(), 0.0, 0.0, 0.0];
-        let system = Column { model: self, target };
+        let system = Column {
+            model: self,
+            target,
+            dissipation: store,
+        };
         // The hold-up the column itself must hold: m_t, less the contact layer below the
         // centres when the conditions are evaluated there (½ν at the column's end).
         let nu_m = self.nu_m;
