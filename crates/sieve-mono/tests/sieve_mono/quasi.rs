@@ -169,3 +169,33 @@ fn bad_scenes_name_the_key() {
     assert_eq!(e.key(), Some("flow.m_t"), "{e}");
     assert!(toml::from_str::<Scene>(&format!("{base}[mesh]\ndelta = 1.1\nspacing = 2\n")).is_err());
 }
+
+#[test]
+fn the_column_slopes_are_the_chapter_6_relations() {
+    // The column uses kinetic's fused core_slopes at phi = 0, S/P = 0; they must be (6.29)
+    // corrected and (6.30) as `dh0_dy_sieve`, `dnu0_dy_sieve` give them.
+    let closure = kinetic::JenkinsRichman::new(0.65).unwrap();
+    for e in [0.5, 0.9, 1.0] {
+        let er = kinetic::Restitution::new(e).unwrap();
+        for nu in [1e-6, 0.01, 0.2, 0.5, 0.64] {
+            let co = closure.eval(nu).unwrap();
+            for w in [1e-3, 0.3, 2.0] {
+                for h in [-3.0, -0.1, 0.0, 0.4] {
+                    let s = co.core_slopes(w, h, 1.0, er, 0.0).unwrap();
+                    let (dnu, dh) = (
+                        co.dnu0_dy_sieve(w * w, h).unwrap(),
+                        co.dh0_dy_sieve(w * w, h, er).unwrap(),
+                    );
+                    // Rounding of the same expressions in another order: 1e-12 relative.
+                    let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(b.abs()).max(1e-300);
+                    assert!(close(s.dnu_dy, dnu), "nu {nu} w {w} H {h}: {} vs {dnu}", s.dnu_dy);
+                    assert!(
+                        close(s.dh_dy, dh),
+                        "nu {nu} w {w} H {h} e {e}: {} vs {dh}",
+                        s.dh_dy
+                    );
+                }
+            }
+        }
+    }
+}
