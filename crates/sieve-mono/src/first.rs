@@ -21,7 +21,7 @@
 
 use boundary::sieve::first_order::{Perturbation, ZerothOrder};
 use kinetic::Coefficients;
-use solve::ode::{Method, OdeConfig, OdeSystem, integrate};
+use solve::ode::{Method, OdeConfig, OdeSystem, Trajectory, integrate};
 
 use crate::SieveError;
 use crate::model::{Model, N_STATE};
@@ -137,10 +137,11 @@ struct Trial {
     /// ṁ₀.
     m0: f64,
     profile: Vec<[f64; 4]>,
+    trajectory: Trajectory<3>,
 }
 
 /// The first-order corrected state (§6.4).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct Corrected {
     /// The corrected height L of the bed (P₀ + P₁ = 0 there, (6.54)).
     pub depth: f64,
@@ -160,8 +161,28 @@ pub struct Corrected {
     pub residual: f64,
     /// Secant iterations on 𝒯₁(0).
     pub iterations: usize,
-    /// The corrected profiles: Y, ν₀ + ν₁, w = √(𝒯₀ + 𝒯₁), P₀ + P₁, up to L.
+    /// The corrected profiles: Y, ν₀ + ν₁, w = √(𝒯₀ + 𝒯₁), P₀ + P₁, up to L (at the
+    /// integration's steps; [`Corrected::pressure_at`] anywhere).
     pub profile: Vec<[f64; 4]>,
+    /// (P₁, 𝒯₁, Q₁) in Y, with its dense output.
+    pub(crate) trajectory: Trajectory<3>,
+    /// The quasi-steady state corrected.
+    pub(crate) zeroth: QuasiSteady,
+}
+
+impl Corrected {
+    /// The corrected pressure P₀ + P₁ at height `y` ∈ [0, L] (the hold-up above y).
+    #[must_use]
+    pub fn pressure_at(&self, y: f64) -> Option<f64> {
+        if !(0.0..=self.depth).contains(&y) {
+            return None;
+        }
+        let p1 = self.trajectory.at(y)?[0];
+        let z = self.zeroth.base.depth - y;
+        let end = self.zeroth.shot().trajectory.xs.last().copied()?;
+        let st = self.zeroth.shot().trajectory.at(z.min(end))?;
+        Some(st[3] + p1)
+    }
 }
 
 impl Model {
@@ -266,6 +287,7 @@ impl Model {
                 dm: r.mass_flux,
                 m0: r.zeroth.mass_flux,
                 profile,
+                trajectory: traj,
             })
         };
         // Secant on τ: the problem is linear in τ but for the dependence of L. The second
@@ -307,6 +329,7 @@ impl Model {
             dm,
             m0,
             profile,
+            trajectory,
         } = out;
         let full = self.sieve.rates(
             state.base.nu + nu1_base,
@@ -326,6 +349,88 @@ impl Model {
             residual,
             iterations,
             profile,
+            trajectory,
+            zeroth: state.clone(),
         })
+    }
+}
+
+/// The corrected mean velocity (6.59) corrected: u(Y) = −(ṁ/ν(Y)) ∂(P₀ + P₁)/∂m_t.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CorrectedVelocity {
+    /// Heights (below every perturbed corrected height).
+    pub y: Vec<f64>,
+    /// u(Y) (negative: downward).
+    pub u: Vec<f64>,
+    /// ∂(P₀ + P₁)/∂m_t.
+    pub dp_dm: Vec<f64>,
+    /// Its error estimate (|D(h/2) − D(h)|/3).
+    pub dp_dm_error: Vec<f64>,
+}
+
+impl Model {
+    /// u(Y) of the corrected state `c` of `state` on `n` heights from the mesh (6.59), its
+    /// sign corrected as (6.37): ∂(P₀ + P₁)/∂m_t by a Richardson central difference of the
+    /// corrected pressure of four corrected states at m_t ± h, m_t ± h/2 (h = 1e-3 m_t), each
+    /// solved with [`Self::first_order`] at `tol`, and ṁ, ν the corrected ones.
+    ///
+    /// # Errors
+    /// As [`Self::first_order`] at the perturbed hold-ups; [`SieveError::OutOfRange`]
+    /// (`profile.points`).
+    pub fn corrected_velocity(
+        &self,
+        state: &QuasiSteady,
+        c: &Corrected,
+        n: usize,
+        tol: f64,
+    ) -> Result<CorrectedVelocity, SieveError> {
+        if !(2..=100_000).contains(&n) {
+            return Err(SieveError::OutOfRange {
+                key: "profile.points",
+                value: n as f64,
+                range: "[2, 100000]",
+            });
+        }
+        let m_t = self.scene.flow.m_t;
+        let h = 1e-3 * m_t;
+        let at = |m: f64| -> Result<Corrected, SieveError> {
+            let model = self.with_holdup(m)?;
+            let q = model.solve_near(state.w_top).or_else(|_| model.unique_state())?;
+            model.first_order(&q, tol, 50)
+        };
+        let cs = [at(m_t - h)?, at(m_t + h)?, at(m_t - 0.5 * h)?, at(m_t + 0.5 * h)?];
+        let top = cs.iter().map(|c| c.depth).fold(c.depth, f64::min);
+        let mut out = CorrectedVelocity {
+            y: Vec::with_capacity(n),
+            u: Vec::with_capacity(n),
+            dp_dm: Vec::with_capacity(n),
+            dp_dm_error: Vec::with_capacity(n),
+        };
+        let problem = FirstOrder {
+            model: self,
+            state,
+            sens: &Sensitivity::new(self, state)?,
+        };
+        for i in 0..n {
+            let y = if i == n - 1 {
+                top
+            } else {
+                top * i as f64 / (n - 1) as f64
+            };
+            let p: Option<Vec<f64>> = cs.iter().map(|c| c.pressure_at(y)).collect();
+            let (Some(p), Some(s)) = (p, c.trajectory.at(y)) else {
+                continue;
+            };
+            let d1 = (p[1] - p[0]) / (2.0 * h);
+            let d2 = (p[3] - p[2]) / h;
+            let d = d2 + (d2 - d1) / 3.0;
+            let f = problem.fields(y)?;
+            let (nu1, _, _) = problem.algebraic(&f, s[0], s[1])?;
+            out.y.push(y);
+            out.dp_dm.push(d);
+            out.dp_dm_error.push((d2 - d1).abs() / 3.0);
+            out.u.push(-c.m_dot * d / (f.nu + nu1));
+        }
+        Ok(out)
     }
 }

@@ -48,7 +48,7 @@ pub mod velocity;
 
 pub use drain::{DrainHistory, HistoryPoint, HistoryStop};
 pub use error::SieveError;
-pub use first::Corrected;
+pub use first::{Corrected, CorrectedVelocity};
 pub use flux::{Effusion, FluxLaw};
 pub use model::{BaseState, ConditionsAt, Model, Shot, SolverRecord, StopReason};
 pub use optimum::Optimum;

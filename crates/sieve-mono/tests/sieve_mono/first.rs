@@ -73,3 +73,36 @@ fn bad_first_order_settings_are_refused() {
         );
     }
 }
+
+#[test]
+fn the_corrected_velocity_carries_the_corrected_flow_rate_and_stays_near_the_zeroth_order_one() {
+    let model = Model::new(&scene(1.2, 1.0, 4.0)).unwrap();
+    let s = model.unique_state().unwrap();
+    let c = model.first_order(&s, 1e-10, 30).unwrap();
+    let t0 = std::time::Instant::now();
+    let u = model.corrected_velocity(&s, &c, 41, 1e-10).unwrap();
+    eprintln!("corrected velocity in {:.0} ms", t0.elapsed().as_secs_f64() * 1e3);
+    // At the mesh the corrected pressure is the hold-up (∂/∂m_t = 1) and −νu = ṁ (6.10),
+    // to the Richardson error of the perturbed corrected states.
+    assert_eq!(u.y[0], 0.0);
+    assert!((u.dp_dm[0] - 1.0).abs() < 1e-6, "{}", u.dp_dm[0]);
+    // Below the top tenth, within a few times the correction of the zeroth-order u₁.
+    let u0 = model.velocity_profile(&s, 41).unwrap();
+    for (k, y) in u.y.iter().enumerate() {
+        if *y > 0.8 * c.depth {
+            break;
+        }
+        let j =
+            u0.y.iter()
+                .position(|v| (v - y).abs() < 1e-9 * (1.0 + y))
+                .or_else(|| u0.y.iter().position(|v| v >= y));
+        let Some(j) = j else { continue };
+        let rel = (u.u[k] / u0.u[j] - 1.0).abs();
+        assert!(
+            rel < 10.0 * c.correction + 0.05,
+            "Y = {y}: {} vs {} ({rel})",
+            u.u[k],
+            u0.u[j]
+        );
+    }
+}
