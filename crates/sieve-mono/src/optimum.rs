@@ -6,6 +6,7 @@
 
 use boundary::spec::{StatisticalVibration, VibrationSpec};
 use solve::minimize::{Bound, Extremum, MinimizeConfig, maximize, maximize_from};
+use std::cell::Cell;
 
 use crate::SieveError;
 use crate::model::Model;
@@ -72,9 +73,18 @@ impl Model {
         self.with_vibration(StatisticalVibration { alpha, ..v })
     }
 
-    /// ṁ₁ of the one quasi-steady state with the statistical vibration `v`.
-    fn m_dot_with(&self, v: StatisticalVibration) -> Result<f64, SieveError> {
-        Ok(self.with_vibration(v)?.unique_state()?.m_dot)
+    /// ṁ₁ of the one quasi-steady state with the statistical vibration `v`, warm-started
+    /// from the w_top of the previous evaluation (`warm`, updated): neighbouring vibrations
+    /// have neighbouring states, so an outward bracket search from it is enough (a full solve
+    /// where it fails).
+    fn m_dot_with(&self, v: StatisticalVibration, warm: &Cell<Option<f64>>) -> Result<f64, SieveError> {
+        let model = self.with_vibration(v)?;
+        let state = match warm.get() {
+            Some(w) => model.solve_near(w).or_else(|_| model.unique_state())?,
+            None => model.unique_state()?,
+        };
+        warm.set(Some(state.w_top));
+        Ok(state.m_dot)
     }
 
     /// α_opt: the intensity α ∈ `range` (log-scanned) maximizing ṁ₁ at the scene's hold-up,
@@ -93,7 +103,8 @@ impl Model {
             });
         }
         let cfg = MinimizeConfig { log: true, ..*cfg };
-        let f = |alpha: f64| self.m_dot_with(StatisticalVibration { alpha, ..v });
+        let warm = Cell::new(None);
+        let f = |alpha: f64| self.m_dot_with(StatisticalVibration { alpha, ..v }, &warm);
         Ok(maximize(f, range.0, range.1, &cfg)
             .map_err(SieveError::from)?
             .into())
@@ -111,7 +122,8 @@ impl Model {
         cfg: &MinimizeConfig,
     ) -> Result<Optimum, SieveError> {
         let v = self.statistical()?;
-        let f = |alpha: f64| self.m_dot_with(StatisticalVibration { alpha, ..v });
+        let warm = Cell::new(None);
+        let f = |alpha: f64| self.m_dot_with(StatisticalVibration { alpha, ..v }, &warm);
         Ok(maximize_from(f, range, guess, cfg)
             .map_err(SieveError::from)?
             .into())
@@ -125,13 +137,17 @@ impl Model {
     pub fn optimum_normal_fraction(&self, cfg: &MinimizeConfig) -> Result<Optimum, SieveError> {
         let v = self.statistical()?;
         let cfg = MinimizeConfig { log: false, ..*cfg };
+        let warm = Cell::new(None);
         let f = |vn2: f64| {
-            self.m_dot_with(StatisticalVibration {
-                vn2,
-                vt2: 3.0 - vn2,
-                vtau2: 0.0,
-                ..v
-            })
+            self.m_dot_with(
+                StatisticalVibration {
+                    vn2,
+                    vt2: 3.0 - vn2,
+                    vtau2: 0.0,
+                    ..v
+                },
+                &warm,
+            )
         };
         Ok(maximize(f, 0.0, 3.0, &cfg).map_err(SieveError::from)?.into())
     }
