@@ -14,19 +14,22 @@
 //! - A figure whose table is cheap declares one table for every fidelity,
 //!   [`Compute::Single`]: its quick table *is* its full table. The test checks it, snapshots it
 //!   under its id and compares it with the committed CSV (so a stale committed figure fails
-//!   `cargo test`). Every figure so far is of this kind.
+//!   `cargo test`). Every figure of the foundation and Chapter 4 is of this kind.
 //! - A figure whose full table is expensive declares [`Compute::ByFidelity`] and computes a
 //!   quick table (coarser grid, fewer points) at [`Fidelity::Quick`]. The test runs its physics
 //!   check on the quick table and snapshots it under `<id>.quick`
 //!   ([`Figure::snapshot_name`]); it is *not* compared with the committed CSV
 //!   ([`Figure::matches_committed`]), which only `cargo xtask figures --check` compares, with the
-//!   full table. The check must therefore hold on both tables.
+//!   full table. The check must therefore hold on both tables. Every Chapter 6 figure is of
+//!   this kind (each draws on tens to thousands of quasi-steady solves).
 //!
 //! Figures are grouped by meaning, a file per kind of figure rather than per size: `foundation`
-//! (the boundary rates of Chapters 3 and 5) and `ch4/` (`beds`, `ranges`, `inclines`,
-//! `profiles`).
+//! (the boundary rates of Chapters 3 and 5), `ch4/` (`beds`, `ranges`, `inclines`,
+//! `profiles`) and `ch6/` (`rates`, `histories`, `optimum`, `directions`: the zeroth-order
+//! figures; the corrected profile figures 6.1–6.3, 6.7, 6.14, 6.20, 6.21 await §6.4).
 
 mod ch4;
+mod ch6;
 mod foundation;
 
 pub use crate::plot::PlotSpec;
@@ -226,6 +229,7 @@ impl Figure {
 pub fn registry() -> Vec<Figure> {
     let mut figures = foundation::figures();
     figures.extend(ch4::figures());
+    figures.extend(ch6::figures());
     figures
 }
 
