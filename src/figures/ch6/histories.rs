@@ -204,8 +204,8 @@ pub(super) fn fig6_9(fidelity: Fidelity) -> Result<Table, FigureError> {
 
 /// Every history conserves mass; at m_t = 20 the higher α flows faster (the text on Fig 6.8:
 /// "higher vibrational energies yield higher mass flow rates when the mass hold-up is
-/// relatively large"), so α = 3 is below α = 1 at the first tabulated time of α = 1's history
-/// after t = 0. The text's "α = 2 reaches m_t = 2 first" is not asserted (not reproduced).
+/// relatively large"): ṁ at t = 0 (m_t = 20) rises with α. The text's "α = 2 reaches m_t = 2
+/// first" is not asserted (not reproduced: α = 3 does; the times are in the parameters).
 pub(super) fn check_fig6_9(t: &Table) -> Result<(), FigureError> {
     let id = "fig6_9";
     check_histories(

@@ -653,3 +653,41 @@ pub(super) fn check_fig6_17(t: &Table) -> Result<(), FigureError> {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The figures' warm-started α_opt and optimal drain ([`alpha_opt`], [`optimal_times`])
+    /// against the library's cold `Model::optimum_alpha` and `Model::drain_optimal`.
+    #[test]
+    fn the_warm_started_optimum_and_drain_agree_with_the_library() {
+        let id = "test";
+        let v = isotropic(1.0);
+        let cfg = minimize(Fidelity::Quick);
+        let mut ledger = Ledger::default();
+        // α_opt at m_t = 8: both brackets hold the one maximum, so they overlap.
+        let at = model(id, (DELTA, DELTA), v, 8.0).unwrap();
+        let ours = alpha_opt(&at, v, None, &mut None, &cfg, &mut ledger).unwrap();
+        let lib = at.optimum_alpha(ALPHA_RANGE, &cfg).unwrap();
+        assert!(
+            ours.bracket.0 <= lib.bracket.1 && lib.bracket.0 <= ours.bracket.1,
+            "{ours:?} vs {lib:?}"
+        );
+        // The optimal drain 20 -> 8 -> 2: both march the same rate to rtol 1e-4 (Fast) with
+        // their own step sequences; each t* is within ~rtol·(steps) of the exact one, so they
+        // agree to 10·rtol relative (measured: 1e-11, the same step sequence).
+        let base = model(id, (DELTA, DELTA), v, M0).unwrap();
+        let m_ts = [M0, 8.0, M_END];
+        let ours = optimal_times(id, &base, v, &m_ts, Fidelity::Quick, &mut ledger).unwrap();
+        let h = base
+            .drain_optimal(M_END, &[8.0], &march(Fidelity::Quick), ALPHA_RANGE, &cfg)
+            .unwrap();
+        let lib: Vec<f64> = h.t_star.iter().map(|(_, t)| t.unwrap()).collect();
+        let tol = 10.0 * march(Fidelity::Quick).rtol;
+        for (a, b) in ours[1..].iter().zip(&lib) {
+            assert!((a - b).abs() <= tol * b, "t* {a} vs {b} (library)");
+        }
+        eprintln!("t* ours {:?}, library {lib:?}", &ours[1..]);
+    }
+}
