@@ -4,7 +4,7 @@
 //! Δ_t = 1.1, Δ_τ = 1.2 (Fig 6.22).
 
 use super::{
-    Ledger, RATE_DIGITS, ZERO_FLOOR, alpha_curve, columns, crossing, fail, line_plot, log_grid, model,
+    Ledger, RATE_DIGITS, ZERO_FLOOR, alpha_curve, columns, crossing, ends, fail, line_plot, log_grid, model,
     vibration,
 };
 use crate::figures::{Fidelity, FigureError, Table};
@@ -85,7 +85,7 @@ pub(super) fn fig6_18(fidelity: Fidelity) -> Result<Table, FigureError> {
 pub(super) fn check_fig6_18(t: &Table) -> Result<(), FigureError> {
     let id = "fig6_18";
     let c = columns(id, t, &FIG6_18_COLUMNS)?;
-    let (lo, hi) = (0, t.rows.len() - 1);
+    let (lo, hi) = ends(id, t)?;
     if !(c[2][lo] > c[1][lo] && c[1][hi] > c[2][hi]) {
         return Err(fail(
             id,
@@ -150,7 +150,7 @@ pub(super) fn fig6_22(fidelity: Fidelity) -> Result<Table, FigureError> {
 pub(super) fn check_fig6_22(t: &Table) -> Result<(), FigureError> {
     let id = "fig6_22";
     let c = columns(id, t, &FIG6_22_COLUMNS)?;
-    let (lo, hi) = (0, t.rows.len() - 1);
+    let (lo, hi) = ends(id, t)?;
     let low = c[1][lo] > c[2][lo] && c[2][lo] > c[3][lo];
     let high = c[1][hi] < c[2][hi] && c[2][hi] < c[3][hi];
     if !(low && high) {

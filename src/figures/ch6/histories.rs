@@ -4,8 +4,8 @@
 //! reaches the hold-ups of the grid (events of the march), with ṁ₁ at those hold-ups.
 
 use super::{
-    DELTA, Ledger, M_END, M0, T_STAR_AT, T_STAR_COLUMNS, ZERO_FLOOR, columns, curve, fail, history, holdups,
-    isotropic, line_plot, model, monotone, normal_fraction, rate_curve, time_digits, union_rows,
+    DELTA, Ledger, M_END, M0, T_STAR_AT, T_STAR_COLUMNS, ZERO_FLOOR, columns, curve, ends, fail, history,
+    holdups, isotropic, line_plot, model, monotone, normal_fraction, rate_curve, time_digits, union_rows,
 };
 use crate::figures::{Fidelity, FigureError, Table};
 use boundary::spec::StatisticalVibration;
@@ -147,6 +147,7 @@ pub(super) fn fig6_5(fidelity: Fidelity) -> Result<Table, FigureError> {
 /// t(2) falls with Δ, and the ratio of consecutive times grows as Δ falls.
 pub(super) fn check_fig6_5(t: &Table) -> Result<(), FigureError> {
     let id = "fig6_5";
+    ends(id, t)?;
     let ends = check_histories(
         id,
         t,
@@ -208,6 +209,7 @@ pub(super) fn fig6_9(fidelity: Fidelity) -> Result<Table, FigureError> {
 /// first" is not asserted (not reproduced: α = 3 does; the times are in the parameters).
 pub(super) fn check_fig6_9(t: &Table) -> Result<(), FigureError> {
     let id = "fig6_9";
+    ends(id, t)?;
     check_histories(
         id,
         t,
@@ -262,6 +264,7 @@ pub(super) fn fig6_16(fidelity: Fidelity) -> Result<Table, FigureError> {
 /// overall time to m_t = 2 falls with V_n² (the text on Fig 6.19).
 pub(super) fn check_fig6_16(t: &Table) -> Result<(), FigureError> {
     let id = "fig6_16";
+    ends(id, t)?;
     let ends = check_histories(
         id,
         t,
@@ -366,6 +369,7 @@ pub(super) fn fig6_6(fidelity: Fidelity) -> Result<Table, FigureError> {
 /// of its slope between neighbouring spacings grows as Δ falls.
 pub(super) fn check_fig6_6(t: &Table) -> Result<(), FigureError> {
     let id = "fig6_6";
+    ends(id, t)?;
     let d = t.values("Delta");
     for (k, col) in columns(id, t, &T_STAR_COLUMNS)?.iter().enumerate() {
         monotone(id, T_STAR_COLUMNS[k], col, false)?;
@@ -420,6 +424,7 @@ pub(super) fn fig6_10(fidelity: Fidelity) -> Result<Table, FigureError> {
 /// m_t falls (16 → 2).
 pub(super) fn check_fig6_10(t: &Table) -> Result<(), FigureError> {
     let id = "fig6_10";
+    ends(id, t)?;
     let a = t.values("alpha");
     let Some(one) = a.iter().position(|&x| x == 1.0) else {
         return Err(fail(id, "no row at alpha = 1".into()));
@@ -492,6 +497,7 @@ pub(super) fn fig6_19(fidelity: Fidelity) -> Result<Table, FigureError> {
 /// increasing normal component V_n²": every t* falls with V_n².
 pub(super) fn check_fig6_19(t: &Table) -> Result<(), FigureError> {
     let id = "fig6_19";
+    ends(id, t)?;
     for (k, col) in columns(id, t, &T_STAR_COLUMNS)?.iter().enumerate() {
         monotone(id, T_STAR_COLUMNS[k], col, false)?;
     }

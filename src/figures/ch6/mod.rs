@@ -508,6 +508,17 @@ fn monotone(id: &'static str, what: &str, ys: &[f64], rising: bool) -> Result<()
     Ok(())
 }
 
+/// The first and last row of a table with at least two rows (a check compares its ends).
+fn ends(id: &'static str, t: &super::Table) -> Result<(usize, usize), FigureError> {
+    match t.rows.len() {
+        n if n >= 2 => Ok((0, n - 1)),
+        n => Err(fail(
+            id,
+            format!("{n} rows; the check compares the first and the last"),
+        )),
+    }
+}
+
 /// Where y_a − y_b changes sign along x (linear interpolation), if it does.
 fn crossing(x: &[f64], a: &[f64], b: &[f64]) -> Option<f64> {
     let d: Vec<f64> = a.iter().zip(b).map(|(p, q)| p - q).collect();
@@ -537,4 +548,52 @@ fn log_grid(lo: f64, hi: f64, n: usize) -> Vec<f64> {
             }
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::figures::Table;
+
+    fn empty(id: &'static str, columns: Vec<&'static str>) -> Table {
+        Table {
+            id,
+            title: "",
+            equations: "",
+            parameters: Vec::new(),
+            columns,
+            rows: Vec::new(),
+            significant_digits: 6,
+            zero_floor: 0.0,
+            plot: None,
+        }
+    }
+
+    /// A table without rows, or without the figure's columns, fails every check with a
+    /// typed error (no panic).
+    #[test]
+    fn every_check_refuses_an_empty_table() {
+        for fig in figures() {
+            assert!((fig.check)(&empty(fig.id, Vec::new())).is_err(), "{}", fig.id);
+            let mut one_row = empty(fig.id, vec!["x"]);
+            one_row.rows.push(vec![1.0]);
+            assert!((fig.check)(&one_row).is_err(), "{}", fig.id);
+        }
+    }
+
+    /// Fig 6.4's check fails when the Δ = 1.05 and 1.15 curves are swapped (ṁ would fall with
+    /// Δ), and Fig 6.8's when α = 1 and α = 3 are swapped at the smallest hold-up.
+    #[test]
+    fn the_checks_fail_on_tables_that_contradict_the_text() {
+        let mut t = rates::fig6_4(Fidelity::Quick).unwrap();
+        assert!(rates::check_fig6_4(&t).is_ok());
+        for r in &mut t.rows {
+            r.swap(1, 3);
+        }
+        assert!(rates::check_fig6_4(&t).is_err());
+        let mut t = rates::fig6_8(Fidelity::Quick).unwrap();
+        assert!(rates::check_fig6_8(&t).is_ok());
+        t.rows[0].swap(1, 3);
+        assert!(rates::check_fig6_8(&t).is_err());
+    }
 }

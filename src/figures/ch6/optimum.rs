@@ -4,7 +4,7 @@
 //! optimum degree of normal vibration V_n² at fixed α (`Model::optimum_normal_fraction`).
 
 use super::{
-    DELTA, Ledger, M_END, M0, ZERO_FLOOR, alpha_curve, columns, fail, history, isotropic, line_plot,
+    DELTA, Ledger, M_END, M0, ZERO_FLOOR, alpha_curve, columns, ends, fail, history, isotropic, line_plot,
     log_grid, march, minimize, model, monotone, normal_fraction, optimum_digits, rate_curve, time_digits,
     vibration,
 };
@@ -283,6 +283,7 @@ pub(super) fn fig6_11(fidelity: Fidelity) -> Result<Table, FigureError> {
 /// decreases as the mass hold-up decreases").
 pub(super) fn check_fig6_11(t: &Table) -> Result<(), FigureError> {
     let id = "fig6_11";
+    ends(id, t)?;
     let c = columns(id, t, &FIG6_11_COLUMNS)?;
     let opt_col = &c[FIG6_11_COLUMNS.len() - 1];
     let mut alpha_opt = Vec::new();
@@ -416,7 +417,7 @@ pub(super) fn check_fig6_12(t: &Table) -> Result<(), FigureError> {
             true,
         )?;
     }
-    let last = t.rows.len() - 1;
+    let (_, last) = ends(id, t)?;
     if !(c[0][last] == M0 && (4..=6).all(|k| c[k][last] == 0.0)) {
         return Err(fail(
             id,
@@ -516,6 +517,7 @@ pub(super) fn fig6_13(fidelity: Fidelity) -> Result<Table, FigureError> {
 /// each m_t first is holding less at every time).
 pub(super) fn check_fig6_13(t: &Table) -> Result<(), FigureError> {
     let id = "fig6_13";
+    ends(id, t)?;
     let c = columns(id, t, &FIG6_13_COLUMNS)?;
     for (i, r) in t.rows.iter().enumerate() {
         for k in 1..=3 {
@@ -617,7 +619,7 @@ pub(super) fn fig6_17(fidelity: Fidelity) -> Result<Table, FigureError> {
 pub(super) fn check_fig6_17(t: &Table) -> Result<(), FigureError> {
     let id = "fig6_17";
     let c = columns(id, t, &FIG6_17_COLUMNS)?;
-    let (lo, hi) = (0, t.rows.len() - 1);
+    let (lo, hi) = ends(id, t)?;
     if !(c[1][hi] == 3.0 && c[4][lo] < 3.0 - VN2_TOL) {
         return Err(fail(
             id,

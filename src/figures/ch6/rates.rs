@@ -2,8 +2,8 @@
 //! three spacings Δ, three intensities α and four degrees of normal vibration V_n².
 
 use super::{
-    DELTA, Ledger, RATE_DIGITS, ZERO_FLOOR, columns, crossing, fail, holdups, isotropic, line_plot, model,
-    monotone, normal_fraction, rate_curve,
+    DELTA, Ledger, RATE_DIGITS, ZERO_FLOOR, columns, crossing, ends, fail, holdups, isotropic, line_plot,
+    model, monotone, normal_fraction, rate_curve,
 };
 use crate::figures::{Fidelity, FigureError, Table};
 use boundary::spec::StatisticalVibration;
@@ -92,6 +92,7 @@ pub(super) fn fig6_4(fidelity: Fidelity) -> Result<Table, FigureError> {
 /// value of mass hold-up m_t, the mass flow rate increases with spacing."
 pub(super) fn check_fig6_4(t: &Table) -> Result<(), FigureError> {
     let id = "fig6_4";
+    ends(id, t)?;
     let c = columns(id, t, &FIG6_4_COLUMNS[1..])?;
     for (k, col) in c.iter().enumerate() {
         monotone(id, FIG6_4_COLUMNS[k + 1], col, true)?;
@@ -146,7 +147,7 @@ pub(super) fn check_fig6_8(t: &Table) -> Result<(), FigureError> {
     for (k, col) in c.iter().enumerate() {
         monotone(id, FIG6_8_COLUMNS[k + 1], col, true)?;
     }
-    let (lo, hi) = (0, t.rows.len() - 1);
+    let (lo, hi) = ends(id, t)?;
     monotone(
         id,
         "m_dot across alpha at the largest m_t",
@@ -208,7 +209,7 @@ pub(super) fn check_fig6_15(t: &Table) -> Result<(), FigureError> {
     for (k, col) in c.iter().enumerate() {
         monotone(id, FIG6_15_COLUMNS[k + 1], col, true)?;
     }
-    let (lo, hi) = (0, t.rows.len() - 1);
+    let (lo, hi) = ends(id, t)?;
     monotone(
         id,
         "m_dot across V_n^2 at the largest m_t",
