@@ -1,7 +1,7 @@
 //! What the command needs of an application: its scene type, how to validate, run, describe
 //! and sweep a scene, and how its errors name scene keys. `run`, `sweep` and `describe` are
-//! written once against [`Application`]; each application (today [`crate::incline::Incline`],
-//! Chapter 4) implements it in its own module.
+//! written once against [`Application`]; each application ([`crate::incline::Incline`],
+//! Chapter 4; [`crate::sieve::Sieve`], Chapter 6) implements it in its own module.
 //!
 //! # Which application a scene file is for
 //! A scene file names its application in the top-level key `application` (e.g.
@@ -20,7 +20,7 @@ pub const APPLICATION_KEY: &str = "application";
 pub const DEFAULT_APPLICATION: &str = crate::incline::Incline::NAME;
 
 /// The names of every application the command knows, in the order listed in messages.
-pub const APPLICATIONS: &[&str] = &[crate::incline::Incline::NAME];
+pub const APPLICATIONS: &[&str] = &[crate::incline::Incline::NAME, crate::sieve::Sieve::NAME];
 
 /// How an application's error reads to the command: the scene key it names, and whether the
 /// scene is at fault (exit code 2) or the model has no solution or the solver failed (3).
@@ -173,6 +173,127 @@ pub trait Application: Send + Sync + 'static {
             command: "branch",
         })
     }
+
+    /// The dotted scene keys `granbc optimize --param` can optimize (empty: no `optimize`).
+    const OPTIMIZE_PARAMS: &'static [&'static str] = &[];
+
+    /// `granbc optimize --param KEY`: the value of `key` (canonical dotted form) maximizing
+    /// the application's objective at the scene ([`OptimizeReport`]). Optional: the default
+    /// is [`CliError::Unsupported`].
+    ///
+    /// # Errors
+    /// [`CliError::Unsupported`] for an application without an optimum;
+    /// [`CliError::OptimizeParameter`] for a key not in [`Self::OPTIMIZE_PARAMS`]; the
+    /// application's errors otherwise.
+    fn optimize(scene: &Self::Scene, key: &str) -> Result<OptimizeReport, CliError> {
+        let _ = (scene, key);
+        Err(CliError::Unsupported {
+            application: Self::NAME.into(),
+            command: "optimize",
+        })
+    }
+}
+
+/// The typed error for an `optimize --param` key that `A` cannot optimize, listing the keys it
+/// can.
+pub fn unsupported_optimize<A: Application>(key: &str) -> CliError {
+    if A::OPTIMIZE_PARAMS.is_empty() {
+        return CliError::Unsupported {
+            application: A::NAME.into(),
+            command: "optimize",
+        };
+    }
+    CliError::OptimizeParameter {
+        application: A::NAME.into(),
+        key: key.into(),
+        supported: A::OPTIMIZE_PARAMS.join(", "),
+    }
+}
+
+/// What `granbc optimize` reports: the value of one scene parameter that maximizes the
+/// application's objective (the sieve: ṁ₁), located by a bracketed maximizer.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct OptimizeReport {
+    /// The application.
+    pub application: String,
+    /// The dotted scene key optimized.
+    pub parameter: String,
+    /// The objective maximized, in words (e.g. `m_dot`).
+    pub objective: String,
+    /// What is held fixed, in words.
+    pub fixed: String,
+    /// The range searched.
+    pub range: [f64; 2],
+    /// The optimal value.
+    pub value: f64,
+    /// The objective there.
+    pub objective_value: f64,
+    /// The maximizer's final bracket: the optimum lies in it.
+    pub bracket: [f64; 2],
+    /// The bracket's width: the tolerance the optimum is located to.
+    pub tolerance: f64,
+    /// `lower` or `upper` when the optimum is an end of the range (the objective monotone
+    /// towards it); `None` for an interior optimum.
+    pub at_bound: Option<String>,
+    /// How it was located, in words.
+    pub method: String,
+    /// The settings used (the maximizer's and the solver's).
+    pub settings: serde_json::Value,
+    /// Solves spent.
+    pub solves: usize,
+}
+
+impl OptimizeReport {
+    /// A human-readable summary.
+    pub fn summary(&self) -> String {
+        format!(
+            "{} optimum of {} ({}; {}): {} = {} with {} = {}
+  bracket [{}, {}] (tolerance {:e}){}; {} solves
+  method: {}
+",
+            self.application,
+            self.objective,
+            self.parameter,
+            self.fixed,
+            self.parameter,
+            self.value,
+            self.objective,
+            self.objective_value,
+            self.bracket[0],
+            self.bracket[1],
+            self.tolerance,
+            match &self.at_bound {
+                Some(b) => format!(
+                    "; at the {b} bound of the range [{}, {}] (the objective rises towards it)",
+                    self.range[0], self.range[1]
+                ),
+                None => format!("; interior to the range [{}, {}]", self.range[0], self.range[1]),
+            },
+            self.solves,
+            self.method,
+        )
+    }
+
+    /// One-row CSV: `parameter,value,OBJECTIVE,bracket_lo,bracket_hi,tolerance,at_bound,range_lo,range_hi,solves`.
+    pub fn csv(&self) -> String {
+        use crate::report::num;
+        format!(
+            "parameter,value,{},bracket_lo,bracket_hi,tolerance,at_bound,range_lo,range_hi,solves
+{},{},{},{},{},{},{},{},{},{}
+",
+            self.objective,
+            self.parameter,
+            num(self.value),
+            num(self.objective_value),
+            num(self.bracket[0]),
+            num(self.bracket[1]),
+            num(self.tolerance),
+            self.at_bound.as_deref().unwrap_or(""),
+            num(self.range[0]),
+            num(self.range[1]),
+            self.solves
+        )
+    }
 }
 
 /// The typed error for a `branch --param` key that `A` cannot follow, listing the keys it can.
@@ -206,6 +327,7 @@ pub trait AppVisitor {
 pub fn with_application<V: AppVisitor>(name: &str, visitor: V) -> Result<V::Output, CliError> {
     match name {
         crate::incline::Incline::NAME => Ok(visitor.visit::<crate::incline::Incline>()),
+        crate::sieve::Sieve::NAME => Ok(visitor.visit::<crate::sieve::Sieve>()),
         other => Err(CliError::BadValue {
             key: APPLICATION_KEY.into(),
             message: format!(

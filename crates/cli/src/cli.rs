@@ -10,7 +10,8 @@ use std::io::Write as _;
 use std::path::PathBuf;
 
 /// Granular flows at vibrating surfaces from TOML scenes; a scene names its application
-/// (`application = "incline"`: steady flows on vibrating bumpy beds and inclines, Chapter 4).
+/// (`application = "incline"`: steady flows on vibrating bumpy beds and inclines, Chapter 4;
+/// `application = "sieve"`: draining of monosized beds through vibrating sieves, Chapter 6).
 #[derive(Debug, Parser)]
 #[command(name = "granbc", version, about, after_help = help_text(HelpFor::Top))]
 pub struct Cli {
@@ -154,6 +155,21 @@ pub enum Command {
         #[arg(long)]
         plot: bool,
     },
+    /// The value of one vibration parameter that drains fastest (maximizes the flow rate
+    /// m_dot at the scene's hold-up), by a bracketed maximizer with its tolerance.
+    #[command(after_help = help_text(HelpFor::Optimize))]
+    Optimize {
+        /// The scene file (TOML).
+        scene: PathBuf,
+        /// Dotted scene key to optimize: vibration.statistical.alpha (alpha_opt in [0.05, 10])
+        /// or vibration.statistical.vn2 (the optimum V_n^2 in [0, 3], V_t^2 = 3 - V_n^2,
+        /// V_tau^2 = 0); `vibration.alpha`, `vibration.vn2` for short.
+        #[arg(long)]
+        param: String,
+        /// Output format (default: a readable summary; csv: one row; json: the whole report).
+        #[arg(long, value_enum)]
+        format: Option<Format>,
+    },
 }
 
 fn stdout(text: &str) -> Result<(), CliError> {
@@ -264,6 +280,27 @@ impl AppVisitor for DescribeVisit {
     }
 }
 
+/// `granbc optimize` for the application of the scene: the text to print.
+struct OptimizeVisit {
+    text: String,
+    param: String,
+    format: Option<Format>,
+}
+
+impl AppVisitor for OptimizeVisit {
+    type Output = Result<String, CliError>;
+    fn visit<A: Application>(self) -> Result<String, CliError> {
+        let doc = parse_scene::<A>(&self.text)?;
+        let key = crate::scene_io::canonical_key(&doc.table, &self.param);
+        let report = A::optimize(&doc.scene, &key)?;
+        match self.format {
+            Some(Format::Json) => crate::report::to_json(&report),
+            Some(Format::Csv) => Ok(report.csv()),
+            None => Ok(report.summary()),
+        }
+    }
+}
+
 /// Which help text [`help_text`] is for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum HelpFor {
@@ -279,6 +316,8 @@ pub enum HelpFor {
     Range,
     /// `granbc branch --help`.
     Branch,
+    /// `granbc optimize --help`.
+    Optimize,
 }
 
 /// The numeric keys of one application's scene ([`sweepable_keys`]).
@@ -301,6 +340,16 @@ impl AppVisitor for BranchKeysVisit {
     }
 }
 
+/// The keys one application's `optimize` accepts ([`Application::OPTIMIZE_PARAMS`]).
+struct OptimizeKeysVisit;
+
+impl AppVisitor for OptimizeKeysVisit {
+    type Output = Vec<&'static str>;
+    fn visit<A: Application>(self) -> Vec<&'static str> {
+        A::OPTIMIZE_PARAMS.to_vec()
+    }
+}
+
 /// The heading of the sweepable-keys paragraph of the help texts (tests find the list by it).
 pub const SWEEPABLE_KEYS_HEADING: &str = "Sweepable keys";
 
@@ -313,17 +362,30 @@ pub fn help_text(which: HelpFor) -> String {
             "granbc run examples/fig4_09_three_flows.toml",
             "granbc sweep examples/fig4_16_phase_180.toml --param flow.phi_deg --from 0 --to 10 --steps 21 --zero u_top,m_dot,u_bottom",
             "granbc describe examples/fig4_02_bed_holdup.toml",
+            "granbc run examples/ch6/fig6_04_history_delta.toml --format json",
         ],
         HelpFor::Run => vec![
             "granbc run examples/fig4_09_three_flows.toml",
             "granbc run examples/fig4_09_three_flows.toml --out out/fig4_09 --format json --plot",
+            "granbc run examples/ch6/fig6_01_profiles.toml --out out/fig6_01 --plot",
+            "granbc run examples/ch6/fig6_04_history_delta.toml --out out/fig6_04",
         ],
         HelpFor::Sweep => vec![
             "granbc sweep examples/fig4_16_phase_180.toml --param flow.phi_deg --from 0 --to 10 --steps 21 --zero u_top,m_dot,u_bottom",
             "granbc sweep examples/fig4_16_phase_180.toml --param flow.phi_deg --from 0 --to 10 --steps 41 --out out/fig4_16 --plot --plot-y m_dot,u_top,u_bottom",
             "granbc sweep examples/fig4_03_bed_normal_fraction.toml --param vibration.vn2 --from 0 --to 3 --steps 13 --complement vibration.vt2=3",
+            "granbc sweep examples/ch6/fig6_04_history_delta.toml --param mesh.delta --from 1.05 --to 1.15 --steps 3",
         ],
-        HelpFor::Describe => vec!["granbc describe examples/fig4_16_phase_180.toml"],
+        HelpFor::Describe => vec![
+            "granbc describe examples/fig4_16_phase_180.toml",
+            "granbc describe examples/ch6/fig6_01_profiles.toml",
+        ],
+        HelpFor::Optimize => vec![
+            "granbc optimize examples/ch6/fig6_11_optimum_alpha.toml --param vibration.statistical.alpha",
+            "    Fig. 6.12: alpha_opt at m_t = 8 (isotropic vibration), with m_dot there and the bracket",
+            "granbc optimize examples/ch6/fig6_14_normal_fraction.toml --param vibration.vn2 --format json",
+            "    Fig. 6.17: the optimum V_n^2 at alpha = 3, m_t = 8 (V_t^2 = 3 - V_n^2)",
+        ],
         HelpFor::Range => vec![
             "granbc range examples/fig4_09_three_flows.toml",
             "    m_t = 6.6: the lower end a fold (flows #2, #3 merge), the upper end where the flow deepens without bound",
@@ -346,11 +408,27 @@ pub fn help_text(which: HelpFor) -> String {
     if which == HelpFor::Top {
         s.push_str("  granbc range examples/fig4_09_three_flows.toml\n");
         s.push_str("  granbc branch examples/fig4_08_incline_free_surface.toml --param flow.m_t\n");
+        s.push_str(
+            "  granbc optimize examples/ch6/fig6_11_optimum_alpha.toml --param vibration.statistical.alpha\n",
+        );
     }
     s.push_str(
-        "\nExample scenes (one per figure family of Chapter 4, each with the command of its figure in its header comment) are in the folder examples/ of the repository, relative to the checkout; scenes for range and branch also in examples/range/.\n",
+        "\nExample scenes (one per figure family of Chapter 4, each with the command of its figure in its header comment) are in the folder examples/ of the repository, relative to the checkout; scenes for range and branch also in examples/range/; the sieve scenes of Chapter 6 (Figs 6.1-6.22) in examples/ch6/.\n",
     );
     if which == HelpFor::Range {
+        return s;
+    }
+    if which == HelpFor::Optimize {
+        for name in crate::app::APPLICATIONS {
+            if let Ok(keys) = with_application(name, OptimizeKeysVisit)
+                && !keys.is_empty()
+            {
+                s.push_str(&format!(
+                    "\nKeys `{name}` scenes can optimize (--param): {}\n",
+                    keys.join(", ")
+                ));
+            }
+        }
         return s;
     }
     if which == HelpFor::Branch {
@@ -412,6 +490,7 @@ impl Cli {
             Command::Describe { .. } => false,
             Command::Range { format, .. } => *format == Some(Format::Json),
             Command::Branch { format, .. } => *format == Format::Json,
+            Command::Optimize { format, .. } => *format == Some(Format::Json),
         }
     }
 }
@@ -551,6 +630,10 @@ pub fn execute(cli: Cli) -> Result<(), CliError> {
                 Some(table) => stdout(&table),
                 None => Ok(()),
             }
+        }
+        Command::Optimize { scene, param, format } => {
+            let (text, name) = read_scene(&scene)?;
+            stdout(&with_application(&name, OptimizeVisit { text, param, format })??)
         }
     }
 }

@@ -84,7 +84,7 @@ pub enum CliError {
     Unsupported {
         /// The application the scene names.
         application: String,
-        /// The command (`range`, `branch`).
+        /// The command (`range`, `branch`, `optimize`).
         command: &'static str,
     },
     /// `granbc branch --param KEY` with a KEY the application cannot follow.
@@ -95,6 +95,16 @@ pub enum CliError {
         /// The key asked for.
         key: String,
         /// The keys it can follow, comma-separated.
+        supported: String,
+    },
+    /// `granbc optimize --param KEY` with a KEY the application cannot optimize.
+    #[error("optimize: the {application} application cannot optimize `{key}`; supported: {supported}")]
+    OptimizeParameter {
+        /// The application the scene names.
+        application: String,
+        /// The key asked for.
+        key: String,
+        /// The keys it can optimize, comma-separated.
         supported: String,
     },
     /// A range or branch request that cannot be carried out (e.g. `--plot` without `--out`).
@@ -162,7 +172,7 @@ impl CliError {
             | CliError::BadValue { key, .. }
             | CliError::OutOfRange { key, .. } => Some(key),
             CliError::KeyChoice { keys, .. } => Some(keys),
-            CliError::UnsupportedParameter { key, .. } => Some(key),
+            CliError::UnsupportedParameter { key, .. } | CliError::OptimizeParameter { key, .. } => Some(key),
             _ => None,
         }
     }

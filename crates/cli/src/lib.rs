@@ -74,6 +74,7 @@ pub mod incline;
 pub mod range;
 pub mod report;
 pub mod scene_io;
+pub mod sieve;
 pub mod sweep;
 
 pub use error::CliError;

@@ -4,6 +4,7 @@
 use boundary::spec::VibrationSpec;
 use serde::{Deserialize, Serialize};
 use solve::Preset;
+use solve::march::MarchConfig;
 
 use crate::SieveError;
 
@@ -23,6 +24,51 @@ pub struct Scene {
     /// Solver settings.
     #[serde(default)]
     pub solver: SolverSettings,
+    /// A draining history from `flow.m_t` (absent: the quasi-steady state at `flow.m_t`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub history: Option<HistorySettings>,
+}
+
+/// A draining history dm_t/dt = −ṁ₁(m_t) (eq. (6.35), integrated with error control) from
+/// the scene's hold-up `flow.m_t` down to `m_end`, with the times t* at which it reaches
+/// each hold-up of `t_star`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HistorySettings {
+    /// The final hold-up, in [1e-3, flow.m_t).
+    pub m_end: f64,
+    /// Hold-ups whose time t* is reported, each in (m_end, flow.m_t); at most
+    /// [`MAX_T_STAR`].
+    #[serde(default)]
+    pub t_star: Vec<f64>,
+    /// `"optimal"`: the vibration intensity follows α_opt(m_t) ∈ [0.05, 10] at every instant
+    /// (Fig 6.13); absent: the scene's α throughout.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub alpha: Option<HistoryAlpha>,
+}
+
+/// The most t* hold-ups a history reports (each is one event function of the march).
+pub const MAX_T_STAR: usize = 100;
+
+/// How a history chooses the vibration intensity.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum HistoryAlpha {
+    /// α = α_opt(m_t), the intensity that maximizes ṁ₁ at each hold-up.
+    Optimal,
+}
+
+/// Overrides of the time march of a history (`[solver.march]`); absent keys take the
+/// preset's values (`solve::march::MarchConfig::preset`).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MarchSettings {
+    /// Relative tolerance on m_t(t), [1e-12, 1e-2].
+    pub rtol: Option<f64>,
+    /// Absolute tolerance on m_t(t), [0, 1e-2].
+    pub atol: Option<f64>,
+    /// Bound on the march's attempted steps, [1, 1000000].
+    pub max_steps: Option<usize>,
 }
 
 /// The particles: identical smooth inelastic spheres (§6).
@@ -168,6 +214,9 @@ pub struct SolverSettings {
     /// accepted state, [1e-10, 1e-2].
     #[serde(default = "default_check_tol")]
     pub check_tolerance: f64,
+    /// Overrides of the time march of a history.
+    #[serde(default)]
+    pub march: MarchSettings,
 }
 
 fn default_w_min() -> f64 {
@@ -189,6 +238,7 @@ impl Default for SolverSettings {
             w_top_max: default_w_max(),
             scan_points: None,
             check_tolerance: default_check_tol(),
+            march: MarchSettings::default(),
         }
     }
 }
@@ -251,6 +301,101 @@ impl Scene {
                 s.check_tolerance,
                 "[1e-10, 1e-2]",
             ));
+        }
+        let march = &s.march;
+        if let Some(r) = march.rtol
+            && !(r.is_finite() && (1e-12..=1e-2).contains(&r))
+        {
+            return Err(out_of_range("solver.march.rtol", r, "[1e-12, 1e-2]"));
+        }
+        if let Some(a) = march.atol
+            && !(a.is_finite() && (0.0..=1e-2).contains(&a))
+        {
+            return Err(out_of_range("solver.march.atol", a, "[0, 1e-2]"));
+        }
+        if let Some(n) = march.max_steps
+            && !(1..=1_000_000).contains(&n)
+        {
+            return Err(out_of_range("solver.march.max_steps", n as f64, "[1, 1000000]"));
+        }
+        if let Some(h) = &self.history {
+            h.validate_ranges()?;
+        }
+        Ok(())
+    }
+
+    /// Checks the history against the scene's hold-up: `history.m_end` below `flow.m_t` and
+    /// every `history.t_star` hold-up in (m_end, m_t). Not part of [`Scene::validate`],
+    /// which every quasi-steady solve of a history calls at hold-ups below `flow.m_t`.
+    ///
+    /// # Errors
+    /// [`SieveError::OutOfRange`] naming `history.m_end` or `history.t_star`.
+    pub fn validate_history(&self) -> Result<(), SieveError> {
+        let Some(h) = &self.history else {
+            return Ok(());
+        };
+        h.validate_ranges()?;
+        let m0 = self.flow.m_t;
+        if h.m_end >= m0 {
+            return Err(out_of_range(
+                "history.m_end",
+                h.m_end,
+                "[1e-3, flow.m_t) (the history drains from flow.m_t)",
+            ));
+        }
+        for &m in &h.t_star {
+            if !(m > h.m_end && m < m0) {
+                return Err(out_of_range(
+                    "history.t_star",
+                    m,
+                    "(history.m_end, flow.m_t) (hold-ups the history passes)",
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The march settings of a history: the preset's (`MarchConfig::preset`) with the
+    /// `[solver.march]` overrides.
+    #[must_use]
+    pub fn march_config(&self) -> MarchConfig {
+        let m = &self.solver.march;
+        let mut cfg = MarchConfig::preset(self.solver.preset.solve());
+        if let Some(r) = m.rtol {
+            cfg.rtol = r;
+        }
+        if let Some(a) = m.atol {
+            cfg.atol = a;
+        }
+        if let Some(n) = m.max_steps {
+            cfg.max_steps = n;
+        }
+        cfg
+    }
+}
+
+impl HistorySettings {
+    /// The ranges that do not depend on the hold-up: m_end in [1e-3, 100], each t* finite
+    /// and positive, at most [`MAX_T_STAR`] of them.
+    fn validate_ranges(&self) -> Result<(), SieveError> {
+        if !(self.m_end.is_finite() && (1e-3..=100.0).contains(&self.m_end)) {
+            return Err(out_of_range("history.m_end", self.m_end, "[1e-3, flow.m_t)"));
+        }
+        if self.t_star.len() > MAX_T_STAR {
+            return Err(out_of_range(
+                "history.t_star",
+                self.t_star.len() as f64,
+                "at most 100 hold-ups",
+            ));
+        }
+        for &m in &self.t_star {
+            if !(m.is_finite() && m > self.m_end) {
+                return Err(out_of_range(
+                    "history.t_star",
+                    m,
+                    "(history.m_end, flow.m_t) (hold-ups the history passes)",
+                ));
+            }
         }
         Ok(())
     }
