@@ -376,7 +376,8 @@ impl Scene {
 
 impl HistorySettings {
     /// The ranges that do not depend on the hold-up: m_end in [1e-3, 100], each t* finite
-    /// and positive, at most [`MAX_T_STAR`] of them.
+    /// and positive, at most [`MAX_T_STAR`] of them (the order against m_end and m_t:
+    /// [`Scene::validate_history`]).
     fn validate_ranges(&self) -> Result<(), SieveError> {
         if !(self.m_end.is_finite() && (1e-3..=100.0).contains(&self.m_end)) {
             return Err(out_of_range("history.m_end", self.m_end, "[1e-3, flow.m_t)"));
@@ -389,7 +390,7 @@ impl HistorySettings {
             ));
         }
         for &m in &self.t_star {
-            if !(m.is_finite() && m > self.m_end) {
+            if !(m.is_finite() && m > 0.0) {
                 return Err(out_of_range(
                     "history.t_star",
                     m,

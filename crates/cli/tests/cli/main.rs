@@ -11,6 +11,7 @@ mod formats;
 mod help;
 mod plots;
 mod range_edges;
+mod sieve;
 mod sweep;
 mod sweep_outputs;
 mod toy;
