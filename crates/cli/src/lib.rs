@@ -4,8 +4,9 @@
 //! TOML scenes in ([`scene_io`]), CSV, JSON and SVG out ([`report`], [`sweep`]). `run`,
 //! `sweep` and `describe` are written once against the [`app::Application`] trait; a scene
 //! file names its application in the top-level key `application` (absent: `incline`), and
-//! each application implements the trait in its own module ([`incline`]: Chapter 4). The
-//! binary `granbc` has five subcommands:
+//! each application implements the trait in its own module ([`incline`]: Chapter 4;
+//! [`sieve`]: Chapter 6, monosized beds draining through vibrating sieves). The binary
+//! `granbc` has six subcommands:
 //!
 //! - `granbc run SCENE.toml [--out DIR] [--format csv|json] [--plot]` — every steady flow of
 //!   the scene, its scalars (β, ṁ (4.24), slip, u_top, u_bottom, ū, ν̄, w̄, w_top, w_base)
@@ -21,7 +22,10 @@
 //!   hold-up (or its fixed w_top), both ends by continuation with the criterion of each
 //!   ([`range`]; optional for an application: [`app::Application::range`]);
 //! - `granbc branch SCENE.toml --param KEY [--out DIR] [--format csv|json] [--plot]` — the
-//!   solution family followed through its folds ([`branch`]; [`app::Application::branch`]).
+//!   solution family followed through its folds ([`branch`]; [`app::Application::branch`]);
+//! - `granbc optimize SCENE.toml --param KEY [--format csv|json]` — the value of a parameter
+//!   that maximizes the application's objective (the sieve: α_opt or the optimum V_n² for the
+//!   flow rate ṁ₁; [`app::Application::optimize`]).
 //!
 //! A bad scene names the key and its allowed range ([`CliError`]); no input makes it panic.
 //!
