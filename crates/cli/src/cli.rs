@@ -383,7 +383,7 @@ pub fn help_text(which: HelpFor) -> String {
         HelpFor::Optimize => vec![
             "granbc optimize examples/ch6/fig6_11_optimum_alpha.toml --param vibration.statistical.alpha",
             "    Fig. 6.12: alpha_opt at m_t = 8 (isotropic vibration), with m_dot there and the bracket",
-            "granbc optimize examples/ch6/fig6_14_normal_fraction.toml --param vibration.vn2 --format json",
+            "granbc optimize examples/ch6/fig6_17_optimum_normal.toml --param vibration.vn2 --format json",
             "    Fig. 6.17: the optimum V_n^2 at alpha = 3, m_t = 8 (V_t^2 = 3 - V_n^2)",
         ],
         HelpFor::Range => vec![

@@ -1050,10 +1050,12 @@ impl Application for Sieve {
     type Settings = Settings;
     const SCALAR_COLUMNS: &'static [&'static str] = &SCALAR_COLUMNS;
 
-    /// The scene's ranges and, with `[history]`, the history against the hold-up.
+    /// The scene's ranges. The history against the hold-up (`history.m_end` below
+    /// `flow.m_t`, …: [`Scene::validate_history`]) is checked where a history is run or
+    /// described, not here: a sweep tabulates states, and sweeping `flow.m_t` of a history
+    /// scene (ṁ against m_t, Fig 6.4) passes hold-ups at and below `history.m_end`.
     fn validate(scene: &Scene) -> Result<(), SieveError> {
-        scene.validate()?;
-        scene.validate_history()
+        scene.validate()
     }
 
     fn describe(scene: &Scene) -> Result<String, SieveError> {

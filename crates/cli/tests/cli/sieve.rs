@@ -345,6 +345,35 @@ fn a_sweep_over_the_spacing_follows_fig_6_4() {
         csv.starts_with(&format!("mesh.delta,label,{}", SCALAR_COLUMNS.join(","))),
         "{csv}"
     );
+    // Fig 6.4 as a sweep of the history scene's hold-up: every point a state, down to and
+    // below history.m_end (a sweep tabulates states; the history is not run), and the flow
+    // rate falls with the hold-up.
+    let d = doc(&text("fig6_04_history_delta"));
+    let spec = SweepSpec {
+        axes: vec![Axis {
+            key: "flow.m_t".into(),
+            from: 1.0,
+            to: 20.0,
+            steps: 4,
+            log: true,
+        }],
+        complement: None,
+        same: Vec::new(),
+    };
+    let table = run_sweep(&d, &spec, false).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&table.json().unwrap()).unwrap();
+    let m_dot: Vec<f64> = v["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| {
+            p["solutions"][0]["scalars"]["m_dot"]
+                .as_f64()
+                .unwrap_or_else(|| panic!("{p}"))
+        })
+        .collect();
+    assert_eq!(m_dot.len(), 4);
+    assert!(m_dot.windows(2).all(|w| w[1] > w[0]), "{m_dot:?}");
 }
 
 /// The keys listed after the sieve's heading in a help text.
@@ -637,10 +666,21 @@ fn bad_sieve_scenes_name_the_key() {
         (history.replace("delta = 1.1", "delta = 1.0"), "mesh.delta"),
     ];
     for (t, key) in &cases {
-        let e = parse_scene::<Sieve>(t).unwrap_err();
+        // Refused when read, or (the history against the hold-up) when run.
+        let e = match parse_scene::<Sieve>(t) {
+            Err(e) => e,
+            Ok(d) => Sieve::run(&d.scene).unwrap_err(),
+        };
         assert_eq!(e.key(), Some(*key), "{e}");
         assert_eq!(e.exit_code(), 2, "{e}");
     }
+    // The history against the hold-up is checked when the history runs (and in describe), not
+    // when a scene is read: a sweep of flow.m_t passes below history.m_end.
+    let low = parse_scene::<Sieve>(&cases[2].0).unwrap();
+    assert_eq!(
+        Sieve::describe(&low.scene).unwrap_err().key(),
+        Some("history.m_end")
+    );
     // An unknown choice of alpha names the key it is under.
     let e = parse_scene::<Sieve>(&history.replace("t_star = [16.0, 12.0, 8.0, 4.0]", "alpha = \"best\""))
         .unwrap_err();
