@@ -649,23 +649,24 @@ impl StateReport {
         s
     }
 
+    /// `nu.svg`, `w.svg` against Y (`nu_N.svg`, `w_N.svg` per state when there are several).
     fn plots(&self) -> Vec<(String, String)> {
+        type Field = fn(&Profiles) -> &Vec<f64>;
+        let fields: [(&str, &str, Field); 2] = [
+            ("nu", "Solid fraction nu(Y)", |p| &p.nu),
+            ("w", "Granular temperature w(Y)", |p| &p.w),
+        ];
         let mut out = Vec::new();
-        for (stem, title, label, field) in [
-            ("nu", "Solid fraction nu(Y)", "nu", 1usize),
-            ("w", "Granular temperature w(Y)", "w", 2),
-        ] {
+        for (stem, title, field) in fields {
             for (i, sol) in self.solutions.iter().enumerate() {
                 let p = &sol.profiles;
-                let rows: Vec<Vec<f64>> = (0..p.y.len())
-                    .map(|k| vec![p.y[k], if field == 1 { p.nu[k] } else { p.w[k] }])
-                    .collect();
+                let rows: Vec<Vec<f64>> = p.y.iter().zip(field(p)).map(|(y, v)| vec![*y, *v]).collect();
                 let name = if self.solutions.len() == 1 {
                     format!("{stem}.svg")
                 } else {
                     format!("{stem}_{}.svg", i + 1)
                 };
-                out.push((name, svg(title, &rows, "Y", &[(1, sol.label.clone())], label)));
+                out.push((name, svg(title, &rows, "Y", &[(1, sol.label.clone())], stem)));
             }
         }
         out
