@@ -45,7 +45,11 @@ fn solves(c: &mut Criterion) {
     for p in [Preset::Fast, Preset::Default] {
         let cfg = MinimizeConfig::preset(p);
         g.bench_function(format!("alpha-opt/fig6.11-m20/{p:?}"), |b| {
-            b.iter(|| black_box(&model).optimum_alpha((0.05, 10.0), &cfg).expect("optimum"))
+            b.iter(|| {
+                black_box(&model)
+                    .optimum_alpha((0.05, 10.0), &cfg)
+                    .expect("optimum")
+            })
         });
     }
     g.finish();

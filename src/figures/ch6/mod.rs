@@ -251,6 +251,7 @@ fn scene(spacings: (f64, f64), v: StatisticalVibration, m_t: f64) -> Scene {
         vibration: VibrationSpec::Statistical(v),
         flow: Flow { m_t, nu_top: 1e-6 },
         solver: SolverSettings::default(),
+        history: None,
     }
 }
 
