@@ -526,7 +526,15 @@ fn optimize_finds_alpha_opt_and_the_optimum_normal_fraction() {
     assert!(r.bracket[0] <= r.value && r.value <= r.bracket[1]);
     assert_eq!(r.tolerance, r.bracket[1] - r.bracket[0]);
     assert!(r.tolerance <= brent_bound(r.value), "{}", r.tolerance);
-    assert_eq!(r.objective_value, m_dot_with(&t, &[("alpha", r.value)]));
+    // The optimizer warm-starts each solve from the previous w_top; a cold solve at the same
+    // alpha reaches the same root by another path: equal to the default preset's accuracy
+    // (w_top to 1e-7, docs/performance.md; m_dot follows), not bit for bit.
+    let cold = m_dot_with(&t, &[("alpha", r.value)]);
+    assert!(
+        (r.objective_value / cold - 1.0).abs() < 1e-7,
+        "{} vs {cold}",
+        r.objective_value
+    );
     for f in [0.99, 1.01] {
         assert!(
             m_dot_with(&t, &[("alpha", r.value * f)]) < r.objective_value,
