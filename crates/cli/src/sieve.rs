@@ -16,7 +16,7 @@ use crate::report::{Format, num, to_json};
 use granbc::boundary::spec as boundary_spec;
 use granbc::plot::{self, PlotSpec};
 use serde::Serialize;
-use sieve_mono::scene::{HistoryAlpha, HistorySettings};
+use sieve_mono::scene::{HistoryAlpha, HistorySettings, Order};
 use sieve_mono::{DrainHistory, HistoryStop, Model, QuasiSteady, Scene, SieveError, SolverRecord};
 use solve::march::{MarchConfig, MarchMethod};
 use solve::minimize::{Bound, MinimizeConfig};
@@ -276,6 +276,31 @@ pub struct StateSolution {
     pub profiles: Profiles,
     /// How the root was found.
     pub root: Root,
+    /// The first-order corrections (§6.4), with `solver.order = "first"`; absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub first_order: Option<FirstOrderReport>,
+}
+
+/// The first-order corrections of a state (§6.4): which order was used and how large the
+/// correction is.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FirstOrderReport {
+    /// The corrected flow rate, (6.11) at the corrected state at the mesh.
+    pub m_dot: f64,
+    /// The zeroth-order flow rate ṁ₁ (6.34) it corrects.
+    pub m_dot_zeroth: f64,
+    /// (ṁ − ṁ₁)/ṁ₁.
+    pub correction: f64,
+    /// The corrected height L (P₀ + P₁ = 0 there).
+    pub depth: f64,
+    /// 𝒯₁ and ν₁ at the mesh, λ₁.
+    pub t1_base: f64,
+    /// ν₁ at the mesh.
+    pub nu1_base: f64,
+    /// λ₁ from (6.57) corrected.
+    pub lambda1: f64,
+    /// The corrected profiles on the integration's steps: Y, ν, w, P.
+    pub profile: Vec<[f64; 4]>,
 }
 
 /// A bracket of the scan whose refinement was rejected.
@@ -441,7 +466,13 @@ pub enum RunReport {
 /// The range of α searched by `optimize` and by optimal histories (the extremes).
 pub const ALPHA_RANGE: (f64, f64) = sieve_mono::optimum::ALPHA_RANGE;
 
-/// The quasi-steady states of a validated scene at `flow.m_t`.
+/// The energy-condition tolerance of the first-order correction (relative to |Q₀(0)|).
+pub const FIRST_ORDER_TOLERANCE: f64 = 1e-10;
+/// The secant iterations allowed for the first-order correction.
+pub const FIRST_ORDER_ITERATIONS: usize = 50;
+
+/// The quasi-steady states of a validated scene at `flow.m_t`, with their first-order
+/// corrections when `solver.order = "first"`.
 ///
 /// # Errors
 /// The model's errors as [`CliError`]s (no state: [`CliError::NoSolution`], exit 3).
@@ -465,6 +496,22 @@ pub fn run_state(scene: &Scene) -> Result<StateReport, CliError> {
                 residual: s.root.residual,
                 evaluations: s.root.evaluations,
                 w_top_error: s.root.w_top_error,
+            },
+            first_order: match scene.solver.order {
+                Order::Zeroth => None,
+                Order::First => {
+                    let c = model.first_order(s, FIRST_ORDER_TOLERANCE, FIRST_ORDER_ITERATIONS)?;
+                    Some(FirstOrderReport {
+                        m_dot: c.m_dot,
+                        m_dot_zeroth: s.m_dot,
+                        correction: c.correction,
+                        depth: c.depth,
+                        t1_base: c.t1_base,
+                        nu1_base: c.nu1_base,
+                        lambda1: c.lambda1,
+                        profile: c.profile.clone(),
+                    })
+                }
             },
         });
     }
@@ -607,9 +654,13 @@ impl StateReport {
     fn summary(&self) -> String {
         let mut s = String::new();
         let n = self.solutions.len();
+        let order = match self.scene.solver.order {
+            Order::Zeroth => "section 6.3, zeroth order",
+            Order::First => "section 6.3 with the first-order corrections of section 6.4",
+        };
         let _ = writeln!(
             s,
-            "{n} quasi-steady state{} at m_t = {} on the sieve (section 6.3, zeroth order)",
+            "{n} quasi-steady state{} at m_t = {} on the sieve ({order})",
             if n == 1 { "" } else { "s" },
             self.scene.flow.m_t
         );
@@ -638,6 +689,22 @@ impl StateReport {
                     .map(|(v, w)| format!("{v:>w$.6e}"))
                     .collect::<String>()
             );
+        }
+        for sol in &self.solutions {
+            if let Some(c) = &sol.first_order {
+                let _ = writeln!(
+                    s,
+                    "{} first order: m_dot = {:.6e} (zeroth order {:.6e}, correction {:+.3} %), height L = {:.6}, T1(0) = {:.3e}, nu1(0) = {:.3e}, lambda1 = {:.3e}",
+                    sol.label,
+                    c.m_dot,
+                    c.m_dot_zeroth,
+                    100.0 * c.correction,
+                    c.depth,
+                    c.t1_base,
+                    c.nu1_base,
+                    c.lambda1
+                );
+            }
         }
         for r in &self.rejected {
             let _ = writeln!(

@@ -158,6 +158,17 @@ fn default_nu_top() -> f64 {
     1e-6
 }
 
+/// The order of the solution (`solver.order`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Order {
+    /// The quasi-steady state of §6.3.
+    #[default]
+    Zeroth,
+    /// With the first-order corrections of §6.4 (the text uses them from about Δ = 1.2 on).
+    First,
+}
+
 /// The name of a preset in a scene file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -217,6 +228,10 @@ pub struct SolverSettings {
     /// Overrides of the time march of a history.
     #[serde(default)]
     pub march: MarchSettings,
+    /// The order of the solution: `zeroth` (the quasi-steady state of §6.3, the default) or
+    /// `first` (with the corrections of §6.4: the corrected flow rate, height L and profiles).
+    #[serde(default)]
+    pub order: Order,
 }
 
 fn default_w_min() -> f64 {
@@ -239,6 +254,7 @@ impl Default for SolverSettings {
             scan_points: None,
             check_tolerance: default_check_tol(),
             march: MarchSettings::default(),
+            order: Order::Zeroth,
         }
     }
 }

@@ -843,3 +843,39 @@ fn the_optimize_help_has_examples_and_the_keys() {
     assert!(help.contains("Keys `sieve` scenes can optimize (--param): vibration.statistical.alpha, vibration.statistical.vn2"), "{help}");
     assert!(!help.contains("Keys `incline` scenes can optimize"), "{help}");
 }
+
+#[test]
+fn a_first_order_run_says_which_order_it_used_and_how_large_the_correction_is() {
+    let t = format!("{}\n[solver]\norder = \"first\"\n", text("fig6_01_profiles"));
+    let scene = doc(&t).scene;
+    let RunReport::State(r) = run_scene(&scene).unwrap() else {
+        panic!("a state scene")
+    };
+    let c = r.solutions[0]
+        .first_order
+        .as_ref()
+        .expect("first-order corrections");
+    // The library's corrections of the same state.
+    let model = Model::new(&scene).unwrap();
+    let s = model.unique_state().unwrap();
+    let lib = model.first_order(&s, 1e-10, 50).unwrap();
+    assert_eq!(c.m_dot, lib.m_dot);
+    assert_eq!(c.m_dot_zeroth, s.m_dot);
+    assert!(c.correction > 0.0 && c.depth < s.base.depth, "{c:?}");
+    let summary = RunReport::State(r.clone()).summary();
+    assert!(
+        summary.contains("first-order corrections of section 6.4"),
+        "{summary}"
+    );
+    assert!(summary.contains("correction +"), "{summary}");
+    // The zeroth order (the default) has no first_order member in the JSON.
+    let zeroth = doc(&text("fig6_01_profiles")).scene;
+    let RunReport::State(z) = run_scene(&zeroth).unwrap() else {
+        panic!("a state scene")
+    };
+    assert!(z.solutions[0].first_order.is_none());
+    // An unknown order is refused by the scene format, naming the key.
+    let bad = format!("{}\n[solver]\norder = \"second\"\n", text("fig6_01_profiles"));
+    let e = parse_scene::<Sieve>(&bad).unwrap_err();
+    assert!(e.to_string().contains("order"), "{e}");
+}
