@@ -58,7 +58,8 @@ pub enum HistoryStop {
 /// A draining history m_t(t), ṁ(t) from the scene's hold-up to `m_end`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DrainHistory {
-    /// The accepted points, from t = 0.
+    /// The accepted points, from t = 0; a history that reaches `m_end` ends with the state at
+    /// m_end at its time t* (not with the march step that crossed it).
     pub points: Vec<HistoryPoint>,
     /// (m*, t*): the time each requested hold-up was reached, in the order requested, then
     /// the final hold-up `m_end` (`None`: not reached before the history stopped).
@@ -292,26 +293,37 @@ impl Model {
             .enumerate()
             .map(|(i, &ms)| (ms, h.events.iter().find(|e| e.index == i + 1).map(|e| e.t)))
             .collect();
-        let points = h
+        let point = |t: f64, m: f64, state: &Q::State| {
+            let (q, alpha) = view(state);
+            HistoryPoint {
+                t,
+                m_t: m,
+                m_dot: q.m_dot,
+                w_top: q.w_top,
+                nu_base: q.base.nu,
+                w_base: q.base.w,
+                depth: q.base.depth,
+                alpha,
+            }
+        };
+        let t_end = h.events.iter().find(|e| e.index == 0).map(|e| e.t);
+        // The march keeps the whole step that crossed m_end; the history ends at m_end itself:
+        // the points before the crossing, then the state solved at m_end (warm-started from
+        // the last point before it).
+        let mut points: Vec<HistoryPoint> = h
             .points
             .iter()
-            .map(|p| {
-                let (q, alpha) = view(&p.state);
-                HistoryPoint {
-                    t: p.t,
-                    m_t: p.m[0],
-                    m_dot: q.m_dot,
-                    w_top: q.w_top,
-                    nu_base: q.base.nu,
-                    w_base: q.base.w,
-                    depth: q.base.depth,
-                    alpha,
-                }
-            })
+            .filter(|p| t_end.is_none_or(|te| p.t < te))
+            .map(|p| point(p.t, p.m[0], &p.state))
             .collect();
+        if let Some(te) = t_end {
+            let warm = h.points.iter().rev().find(|p| p.t < te).map(|p| &p.state);
+            let (_, state) = system.rate(te, &[m_end], warm)?;
+            points.push(point(te, m_end, &state));
+        }
         // The final hold-up is the terminal event 0: its time, or not reached.
         let mut t_star: Vec<(f64, Option<f64>)> = t_star;
-        t_star.push((m_end, h.events.iter().find(|e| e.index == 0).map(|e| e.t)));
+        t_star.push((m_end, t_end));
         Ok(DrainHistory {
             points,
             t_star,

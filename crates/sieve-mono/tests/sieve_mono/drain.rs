@@ -89,6 +89,16 @@ fn the_time_to_drain_is_the_integral_of_dm_over_the_flow_rate() {
             .all(|p| p[1].m_t < p[0].m_t && p[1].m_dot > 0.0)
     );
     assert!(h.points.len() >= 3 && (h.points[0].m_t - 20.0).abs() < 1e-12);
+    // It ends at m_end itself, at t*, with the state solved there.
+    let last = h.points.last().unwrap();
+    let t_end = h.t_star.last().unwrap().1.unwrap();
+    assert_eq!((last.m_t, last.t), (2.0, t_end));
+    let direct = model.with_holdup(2.0).unwrap().unique_state().unwrap().m_dot;
+    assert!(
+        (last.m_dot / direct - 1.0).abs() < 1e-7,
+        "{} vs {direct}",
+        last.m_dot
+    );
 }
 
 #[test]
