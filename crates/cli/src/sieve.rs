@@ -995,6 +995,19 @@ pub fn describe(scene: &Scene) -> Result<String, SieveError> {
     );
     let _ = writeln!(
         out,
+        "mass-flux law: {} (sieve_mono::flux; a discrete-element simulation of the Fig 6.4 case passes several to tens of times more: docs/validation.md)",
+        model.flux_law()
+    );
+    let _ = writeln!(
+        out,
+        "order of the solution: {} (solver.order)",
+        match scene.solver.order {
+            Order::Zeroth => "zeroth (section 6.3)",
+            Order::First => "first (section 6.4 corrections added to run's states)",
+        }
+    );
+    let _ = writeln!(
+        out,
         "checks: hydrostatics |P0(0) - P0(beta) - m_t|/m_t and the global energy balance to {:e}",
         scene.solver.check_tolerance
     );

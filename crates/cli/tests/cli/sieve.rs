@@ -466,6 +466,8 @@ fn describe_names_the_corrected_equations_the_units_and_the_sources() {
         "eq. (6.33) corrected",
         "eq. (6.34) corrected",
         "mesh plane Y = 0",
+        "mass-flux law: effusion (5.20)/(6.34)",
+        "order of the solution: zeroth",
         "delta_t = 1.1, delta_tau = 1.1",
         "eq. (6.35)",
         "solver: preset default",
