@@ -531,16 +531,15 @@ pub fn run_state(scene: &Scene) -> Result<StateReport, CliError> {
     })
 }
 
-/// A spinner on stderr while a history runs (indicatif hides it when stderr is not a
-/// terminal). The library's march reports no intermediate progress, so the spinner shows
-/// what runs and the time elapsed, not a fraction done.
-fn spinner(message: String) -> indicatif::ProgressBar {
-    let bar = indicatif::ProgressBar::new_spinner();
-    if let Ok(style) = indicatif::ProgressStyle::with_template("{spinner} {msg}, {elapsed} elapsed") {
+/// A progress bar on stderr while a history runs (indicatif hides it when stderr is not a
+/// terminal): the fraction of the mass to drain that the solves have reached, from the
+/// library's progress report (`sieve_mono::Model::with_progress`), in thousandths.
+fn history_bar(message: String) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new(1000);
+    if let Ok(style) = indicatif::ProgressStyle::with_template("{msg} [{bar:30}] {percent}% {elapsed}") {
         bar.set_style(style);
     }
     bar.set_message(message);
-    bar.enable_steady_tick(std::time::Duration::from_millis(200));
     bar
 }
 
@@ -550,14 +549,23 @@ fn spinner(message: String) -> indicatif::ProgressBar {
 /// The model's errors as [`CliError`]s (the initial state's failure: exit 3).
 pub fn run_history(scene: &Scene, h: &HistorySettings) -> Result<HistoryReport, CliError> {
     scene.validate_history()?;
-    let model = Model::new(scene)?;
     let cfg = scene.march_config();
-    let bar = spinner(format!(
+    let bar = history_bar(format!(
         "draining m_t = {} to {}{}",
         scene.flow.m_t,
         h.m_end,
         if h.alpha.is_some() { " with alpha_opt" } else { "" }
     ));
+    let (m0, m_end) = (scene.flow.m_t, h.m_end);
+    let report_bar = bar.clone();
+    // The trial stages of the march are not monotone in m_t: the bar keeps its highest point.
+    let model = Model::new(scene)?.with_progress(std::sync::Arc::new(move |m: f64| {
+        let done = ((m0 - m) / (m0 - m_end)).clamp(0.0, 1.0);
+        let pos = (1000.0 * done) as u64;
+        if pos > report_bar.position() {
+            report_bar.set_position(pos);
+        }
+    }));
     let result: Result<DrainHistory, SieveError> = match h.alpha {
         None => model.drain(h.m_end, &h.t_star, &cfg),
         Some(HistoryAlpha::Optimal) => model.drain_optimal(

@@ -95,6 +95,9 @@ impl MarchSystem<1> for OptimalDrain<'_> {
         m: &[f64; 1],
         warm: Option<&(QuasiSteady, f64)>,
     ) -> Result<([f64; 1], (QuasiSteady, f64)), SieveError> {
+        if let Some(report) = &self.model.progress {
+            (report.0)(m[0]);
+        }
         let at = self.model.with_holdup(m[0])?;
         let opt = match warm {
             Some((_, alpha)) => at
@@ -122,6 +125,9 @@ impl MarchSystem<1> for Drain<'_> {
         m: &[f64; 1],
         warm: Option<&QuasiSteady>,
     ) -> Result<([f64; 1], QuasiSteady), SieveError> {
+        if let Some(report) = &self.model.progress {
+            (report.0)(m[0]);
+        }
         let at = self.model.with_holdup(m[0])?;
         let state = match warm {
             Some(w) => at.solve_near(w.w_top).or_else(|_| at.unique_state())?,

@@ -79,6 +79,18 @@ pub struct Model {
     pub(crate) shooting: ShootingConfig,
     pub(crate) conditions_at: ConditionsAt,
     pub(crate) flux: std::sync::Arc<dyn crate::flux::FluxLaw>,
+    /// Called with the hold-up of every quasi-steady solve of a history (progress).
+    pub(crate) progress: Option<ProgressHook>,
+}
+
+/// A history's progress report ([`Model::with_progress`]).
+#[derive(Clone)]
+pub(crate) struct ProgressHook(pub(crate) std::sync::Arc<dyn Fn(f64) + Send + Sync>);
+
+impl std::fmt::Debug for ProgressHook {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("ProgressHook")
+    }
 }
 
 /// Where the sieve's conditions are evaluated (the text is ambiguous: "at the sieve", and
@@ -267,7 +279,19 @@ impl Model {
             shooting,
             conditions_at: ConditionsAt::Mesh,
             flux: std::sync::Arc::new(crate::flux::Effusion),
+            progress: None,
         })
+    }
+
+    /// The same model reporting the progress of a history: `report` is called with the hold-up
+    /// of every quasi-steady solve of [`Model::drain`] / [`Model::drain_optimal`] (the trial
+    /// stages of the march included, so not monotone; a progress bar takes the lowest so far).
+    #[must_use]
+    pub fn with_progress(&self, report: std::sync::Arc<dyn Fn(f64) + Send + Sync>) -> Model {
+        Model {
+            progress: Some(ProgressHook(report)),
+            ..self.clone()
+        }
     }
 
     /// The same model with the mass-flux law `law` ([`crate::flux`]).
@@ -299,6 +323,7 @@ impl Model {
         Model {
             conditions_at: self.conditions_at,
             flux: self.flux.clone(),
+            progress: self.progress.clone(),
             ..other
         }
     }

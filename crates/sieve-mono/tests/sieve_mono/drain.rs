@@ -152,3 +152,27 @@ fn bad_history_requests_are_refused_by_name() {
         }
     }
 }
+
+#[test]
+fn a_history_reports_its_progress_in_hold_up() {
+    use std::sync::{Arc, Mutex};
+    let seen = Arc::new(Mutex::new(Vec::new()));
+    let sink = seen.clone();
+    let model = Model::new(&scene(1.1, 1.0, 20.0))
+        .unwrap()
+        .with_progress(Arc::new(move |m| sink.lock().unwrap().push(m)));
+    let h = model
+        .drain(2.0, &[], &MarchConfig::preset(Preset::Default))
+        .unwrap();
+    let seen = seen.lock().unwrap();
+    // One report per quasi-steady solve of the history, every one inside (m_end - a step, m0],
+    // the first at m0 and the last at m_end (the final state).
+    assert_eq!(
+        seen.len(),
+        h.solves + 1,
+        "the march's solves and the final state at m_end"
+    );
+    assert_eq!(seen[0], 20.0);
+    assert_eq!(*seen.last().unwrap(), 2.0);
+    assert!(seen.iter().all(|&m| m <= 20.0 && m > 0.0));
+}
