@@ -6,8 +6,8 @@
 //! module holds the chapter's list and what they share: scenes, grids, warm-started rate
 //! curves, histories with their t*, and the table helpers.
 //!
-//! The profile figures 6.1–6.3, 6.7, 6.14, 6.20 and 6.21 show the *corrected* (first-order,
-//! §6.4) profiles, which `sieve-mono` does not build yet: they are left out.
+//! The profile figures 6.1–6.3, 6.7, 6.14, 6.20 and 6.21 ([`profiles`]) show the *corrected*
+//! (first-order, §6.4) profiles of ν, w and u (Figs 6.1, 6.2 beside the zeroth order).
 //!
 //! Every state comes from `sieve_mono` (each already accepted by hydrostatics, the global
 //! energy balance and the free-surface condition, `Model::solve`); each figure records the
@@ -24,6 +24,7 @@
 mod directions;
 mod histories;
 mod optimum;
+mod profiles;
 mod rates;
 
 use super::{Compute, Fidelity, Figure, FigureError, PlotSpec};
@@ -44,11 +45,41 @@ pub(super) fn figures() -> Vec<Figure> {
     };
     vec![
         fig(
+            "fig6_1",
+            "Figure 6.1: The profiles of solid fraction nu, granular temperature w, and mean velocity u for \
+             spacings Delta = 1.05, 1.1, 1.15 when alpha = 1, V_n^2 = V_t^2 = V_tau^2 = 1, m_t = 4, and \
+             e = e_w = .9. Ours: corrected (first-order) profiles beside the zeroth-order ones (nu0, w0, u0), \
+             each corrected profile to its corrected height L (L and the zeroth-order depth beta in the \
+             parameters); the plot shows nu against Y.",
+            profiles::fig6_1,
+            profiles::check_fig6_1,
+        ),
+        fig(
+            "fig6_2",
+            "Figure 6.2: The profiles of solid fraction nu, granular temperature w, and mean velocity u for \
+             spacings Delta = 1.2, 1.25, 1.3 when alpha = 1, V_n^2 = V_t^2 = V_tau^2 = 1, m_t = 4, and \
+             e = e_w = .9. Ours: corrected (first-order) profiles beside the zeroth-order ones (nu0, w0, u0), \
+             each corrected profile to its corrected height L (L and the zeroth-order depth beta in the \
+             parameters); the plot shows nu against Y.",
+            profiles::fig6_2,
+            profiles::check_fig6_2,
+        ),
+        fig(
+            "fig6_3",
+            "Figure 6.3: The profiles of solid fraction nu, granular temperature w, and mean velocity u for \
+             mass hold-up m_t = 2, 4, 8, 12, 16 when alpha = 1, V_n^2 = V_t^2 = V_tau^2 = 1, Delta = 1.1, and \
+             e = e_w = .9. Ours: corrected (first-order) profiles to the corrected height L (in the \
+             parameters) for m_t = 2, 4; for m_t = 8, 12, 16 sieve-mono finds no first-order solution (the \
+             corrected pressure does not vanish below the free surface) and the curves are zeroth order \
+             (u = u_1, to the depth beta); the plot shows nu against Y.",
+            profiles::fig6_3,
+            profiles::check_fig6_3,
+        ),
+        fig(
             "fig6_4",
             "Figure 6.4: The variation of mass flow rate m_dot with mass hold-up m_t for spacings Delta = 1.05, \
              1.1, 1.15 when m_t(t=0) = 20, alpha = 1, V_n^2 = V_t^2 = V_tau^2 = 1, and e = e_w = .9. Ours: the \
-             zeroth-order (quasi-steady) rate (6.34) of the effusion law. Not yet built: Figures 6.1-6.3, 6.7, \
-             6.14, 6.20, 6.21, the corrected (first-order, section 6.4) profiles.",
+             zeroth-order (quasi-steady) rate (6.34) of the effusion law.",
             rates::fig6_4,
             rates::check_fig6_4,
         ),
@@ -68,6 +99,16 @@ pub(super) fn figures() -> Vec<Figure> {
              e = e_w = .9.",
             histories::fig6_6,
             histories::check_fig6_6,
+        ),
+        fig(
+            "fig6_7",
+            "Figure 6.7: The profiles of solid fraction nu, granular temperature w, and mean velocity u for \
+             vibrational energy alpha = 1, 2, 3 when V_n^2 = V_t^2 = V_tau^2 = 1, m_t = 4, Delta = 1.1, and \
+             e = e_w = .9. Ours: Delta = 1.1 (the caption; the text says Delta = 1 once, at which nothing \
+             passes); corrected profiles to L for alpha = 1, 2; for alpha = 3 sieve-mono finds no \
+             first-order solution and the curve is zeroth order; the plot shows nu against Y.",
+            profiles::fig6_7,
+            profiles::check_fig6_7,
         ),
         fig(
             "fig6_8",
@@ -123,6 +164,14 @@ pub(super) fn figures() -> Vec<Figure> {
             optimum::check_fig6_13,
         ),
         fig(
+            "fig6_14",
+            "Figure 6.14: The profiles of solid fraction nu, granular temperature w, and mean velocity u for \
+             degree of normal vibration V_n^2 = 0, 1, 2, 3 when alpha = 1, V_tau^2 = 0, m_t = 4, Delta = 1.1, \
+             and e = e_w = .9. Ours: V_t^2 = 3 - V_n^2; corrected profiles to L; the plot shows nu against Y.",
+            profiles::fig6_14,
+            profiles::check_fig6_14,
+        ),
+        fig(
             "fig6_15",
             "Figure 6.15: The variation of mass flow rate m_dot with mass hold-up m_t for degree of normal \
              vibration V_n^2 = 0, 1, 2, 3 when alpha = 1, m_t(t = 0) = 20, Delta = 1, and e = e_w = .9. Ours: \
@@ -166,6 +215,27 @@ pub(super) fn figures() -> Vec<Figure> {
              V_t^2 = 3 - V_n^2.",
             histories::fig6_19,
             histories::check_fig6_19,
+        ),
+        fig(
+            "fig6_20",
+            "Figure 6.20: The profiles of solid fraction nu, granular temperature w, and mean velocity u for \
+             tangential vibration V_t^2 = 0, 1, 2, 3 with V_tau^2 = 0 (the text's solid curves) and \
+             V_tau^2 = 0, 1, 2, 3 with V_t^2 = 0 (dashed), V_n^2 the rest of 3, when Delta_t = 1.1, \
+             Delta_tau = 1.2, m_t = 4, alpha = 1, and e = e_w = .9. Ours: corrected profiles to L; the plot \
+             shows nu against Y.",
+            profiles::fig6_20,
+            profiles::check_fig6_20,
+        ),
+        fig(
+            "fig6_21",
+            "Figure 6.21: The profiles of solid fraction nu, granular temperature w, and mean velocity u for \
+             degree of tangential vibration V_t^2 = 0, 1, 2, 3 when V_n^2 = 0, Delta_t = 1.1, \
+             Delta_tau = 1.2, m_t = 4, alpha = 1, and e = e_w = .9. Ours: V_tau^2 = 3 - V_t^2; corrected \
+             profiles to L; the plot shows nu against Y. Not reproduced between V_t^2 = 0 and 1: there \
+             the bed cools slightly (w at the mesh 1.059, 1.032) before it heats, dilutes, speeds up and \
+             deepens from V_t^2 = 1 to 3 as the text says.",
+            profiles::fig6_21,
+            profiles::check_fig6_21,
         ),
         fig(
             "fig6_22",
