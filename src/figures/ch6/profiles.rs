@@ -759,7 +759,8 @@ pub(super) fn fig6_7(fidelity: Fidelity) -> Result<Table, FigureError> {
 }
 
 /// "Increasing the total vibrational energy α makes the flows more thermalized, more dilute,
-/// and faster": [`hotter_along`] α = 1, 2, 3.
+/// and faster": [`hotter_along`] α = 1, 2, 3 (α = 3 is zeroth order, module docs: its
+/// differences from α = 2 are tens of percent, its first-order correction would be ~0.5 %).
 pub(super) fn check_fig6_7(t: &Table) -> Result<(), FigureError> {
     let id = "fig6_7";
     curves_in(id, t, 3, 3)?;
@@ -924,6 +925,20 @@ mod tests {
         };
         assert_eq!((own(&s, 0.5), s.top()), (2.0, 1.0));
         assert!(own(&s, 0.25).is_nan() && own(&s, 1.5).is_nan());
+    }
+
+    /// Fig 6.1's check fails when the Δ = 1.05 and 1.15 curves are swapped (the corrections
+    /// and the velocities would fall with Δ).
+    #[test]
+    fn the_spacing_check_fails_when_the_spacings_are_swapped() {
+        let mut t = fig6_1(Fidelity::Quick).unwrap();
+        assert!(check_fig6_1(&t).is_ok());
+        for r in &mut t.rows {
+            for q in 0..6 {
+                r.swap(col(q, 3, 0), col(q, 3, 2));
+            }
+        }
+        assert!(check_fig6_1(&t).is_err());
     }
 
     /// Fig 6.7's check fails when α = 1 and α = 3 are swapped (the flow would cool with α).
