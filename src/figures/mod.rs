@@ -26,7 +26,9 @@
 //! Figures are grouped by meaning, a file per kind of figure rather than per size: `foundation`
 //! (the boundary rates of Chapters 3 and 5), `ch4/` (`beds`, `ranges`, `inclines`,
 //! `profiles`) and `ch6/` (`rates`, `histories`, `optimum`, `directions`: the zeroth-order
-//! figures; the corrected profile figures 6.1–6.3, 6.7, 6.14, 6.20, 6.21 await §6.4).
+//! figures, and the profile figures 6.1–6.3, 6.7, 6.14, 6.20, 6.21 with the first-order
+//! corrections of §6.4 where `Model::first_order` solves them, zeroth order elsewhere, named in
+//! each caption).
 
 mod ch4;
 mod ch6;
