@@ -220,7 +220,9 @@ impl Model {
             state,
             sens: &sens,
         };
-        let top = sens.top().min(state.base.depth);
+        // Up to the state's own free surface (the sensitivity extends above the perturbed
+        // states' surfaces): a deep bed's corrected height lies within hundredths of it.
+        let top = state.base.depth;
         let f0 = problem.fields(0.0)?;
         let q0_base = state.base.energy_flux;
         let zeroth = ZerothOrder {

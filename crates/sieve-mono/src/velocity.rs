@@ -101,15 +101,18 @@ impl Sensitivity {
             .fold(f64::INFINITY, f64::min)
     }
 
-    /// The derivatives at height `y` (`None` above [`Self::top`]).
+    /// The derivatives at height `y` ≥ 0 (above a perturbed state's free surface, its surface
+    /// values stand in: beyond [`Self::top`] they are the derivatives of a surface layer, not
+    /// of the bed).
     #[must_use]
     pub fn at(&self, y: f64) -> Option<Derivatives> {
         let mut v = [[0.0; 3]; 4];
         for (k, s) in self.states.iter().enumerate() {
-            let z = s.base.depth - y;
-            if z < 0.0 {
-                return None;
-            }
+            // Above a perturbed state's free surface it holds no mass: its surface values
+            // (hold-up 0, ν_top, w_top) extend it there, so that the derivatives exist up to
+            // the unperturbed state's own surface (the corrected height L of a deep bed lies
+            // within a few hundredths of it).
+            let z = (s.base.depth - y).max(0.0);
             let st = s.shot().trajectory.at(z)?;
             let nu = self.nu_m / (1.0 + (-st[0]).exp());
             let w = st[1].exp();
