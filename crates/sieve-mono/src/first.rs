@@ -298,9 +298,21 @@ impl Model {
         // at the top) is pulled halfway back towards the last good one, at most 30 times.
         let (mut a, mut b) = (0.0, state.m_dot * f0.t);
         let mut ra = shot(a)?.residual;
-        let mut out = shot(b)?;
         let mut iterations = 2;
         let mut retreats = 0;
+        // The second start, pulled towards the first while its column diverges (a deep bed's
+        // cold top amplifies a too large 𝒯₁(0)).
+        let mut out = loop {
+            match shot(b) {
+                Ok(r) => break r,
+                Err(SieveError::FirstOrder { .. }) if retreats < 30 => {
+                    retreats += 1;
+                    iterations += 1;
+                    b *= 0.5;
+                }
+                Err(e) => return Err(e),
+            }
+        };
         while out.residual.abs() > tol && iterations < max_iterations {
             let denom = out.residual - ra;
             if denom == 0.0 || !denom.is_finite() {

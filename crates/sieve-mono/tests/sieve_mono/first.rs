@@ -109,9 +109,9 @@ fn the_corrected_velocity_carries_the_corrected_flow_rate_and_stays_near_the_zer
 
 #[test]
 fn a_deep_bed_is_corrected_up_to_just_below_its_zeroth_order_surface() {
-    // m_t = 8, 16: the corrected height lies within hundredths of the zeroth-order surface,
+    // m_t = 8, 12, 16: the corrected height lies within hundredths of the zeroth-order surface,
     // above the perturbed states' surfaces (the sensitivity extends to it).
-    for m_t in [8.0, 16.0] {
+    for m_t in [8.0, 12.0, 16.0] {
         let model = Model::new(&scene(1.1, 1.0, m_t)).unwrap();
         let s = model.unique_state().unwrap();
         let c = model.first_order(&s, 1e-10, 50).unwrap();
