@@ -168,6 +168,9 @@ pub struct Corrected {
     pub(crate) trajectory: Trajectory<3>,
     /// The quasi-steady state corrected.
     pub(crate) zeroth: QuasiSteady,
+    /// Its hold-up derivatives (four accurate solves), reused by
+    /// [`Model::corrected_velocity`].
+    pub(crate) sens: Sensitivity,
 }
 
 impl Corrected {
@@ -365,6 +368,7 @@ impl Model {
             profile,
             trajectory,
             zeroth: state.clone(),
+            sens,
         })
     }
 }
@@ -420,10 +424,11 @@ impl Model {
             dp_dm: Vec::with_capacity(n),
             dp_dm_error: Vec::with_capacity(n),
         };
+        // The fields of `c`'s own state, on the derivatives its correction already computed.
         let problem = FirstOrder {
             model: self,
             state,
-            sens: &Sensitivity::new(self, state)?,
+            sens: &c.sens,
         };
         for i in 0..n {
             let y = if i == n - 1 {

@@ -46,9 +46,10 @@ fn opt_holdups(fidelity: Fidelity) -> Vec<f64> {
 
 /// ṁ₁ of `model` with the statistical vibration `v`, its state warm-started in w_top from
 /// `w` (the last state solved, updated; `Model::solve_near`), a full solve where that fails.
-/// `Model::optimum_alpha` and `drain_optimal` solve every trial vibration cold; warm-starting
-/// makes the optimal drains of Figs 6.12, 6.13 several times cheaper (same states: each is
-/// the one quasi-steady state, accepted by the same checks).
+/// `Model::optimum_alpha` warm-starts only within one optimization; this carries the warm
+/// start across the hold-ups of a curve and records every state in the figure's ledger, which
+/// makes the optimal drains of Figs 6.12, 6.13 cheaper (same states: each is the one
+/// quasi-steady state, accepted by the same checks).
 fn m_dot_with(
     model: &Model,
     v: StatisticalVibration,
