@@ -4,6 +4,7 @@
 use rayon::prelude::*;
 use serde::Serialize;
 use solve::ode::{Method, OdeConfig};
+use solve::pool::in_pool;
 use solve::root::find_root;
 use solve::shooting::{self, Fidelity, Found, NearFailure, Rejected, Rejection, Shooting};
 
@@ -238,18 +239,6 @@ impl Solution {
     }
 }
 
-/// Runs `f` on a worker of the rayon pool (on the current thread if it is one already).
-/// Called from outside the pool, every `rayon::join` and parallel iterator of a solve would
-/// be injected into the pool and the caller woken afterwards (about 9 µs each on the 2-core
-/// VM); from inside, a join costs about 1.5 µs (docs/performance.md).
-fn in_pool<R: Send>(f: impl FnOnce() -> R + Send) -> R {
-    if rayon::current_thread_index().is_some() {
-        f()
-    } else {
-        rayon::scope(|_| f())
-    }
-}
-
 /// The shooting residual in w_top at a prescribed hold-up, for `solve::shooting`: the core
 /// residual at the scan's tolerances and ξ-rule ([`Model::scan_residual`]), at an intermediate
 /// rtol with the scan's ξ-rule, or at the preset's ([`Model::holdup_residual`]); the full shot
@@ -346,7 +335,7 @@ impl Model {
     /// adaptive scan, then paired secant rounds from scan to the preset's tolerances); with a
     /// prescribed w_top, every depth (down to hold-up m_max) where the base residual changes
     /// sign along the column. Each root is checked by the global energy balance
-    /// ([`Self::solve`]'s rejection of artefacts). Runs on the rayon pool (see `in_pool`).
+    /// ([`Self::solve`]'s rejection of artefacts). Runs on the rayon pool (`solve::pool::in_pool`).
     ///
     /// # Errors
     /// [`InclineError::NoSteadyState`] (with the range searched) or [`InclineError::NoBase`]

@@ -5,6 +5,7 @@
 
 use solve::march::{History, MarchConfig, MarchEvent, QuasiSteady as MarchSystem, Stop, march};
 use solve::minimize::MinimizeConfig;
+use solve::pool::in_pool;
 use solve::shooting::{self, NearFailure};
 
 use crate::SieveError;
@@ -155,21 +156,22 @@ impl Model {
             });
         }
         let problem = SieveShooting { model: self };
-        let found = shooting::root_near(&problem, w_guess, &self.shooting).map_err(|e| match e {
-            NearFailure::NoSignChange(n) => SieveError::NoQuasiSteadyState {
-                m_t: self.scene.flow.m_t,
-                w_min: n.reach.0,
-                w_max: n.reach.1,
-                points: n.points,
-                evaluated: n.evaluated,
-                r_first: n.residuals.0,
-                r_last: n.residuals.1,
-            },
-            NearFailure::Rejected { bracket, rejection } => SieveError::AllRejected {
-                m_t: self.scene.flow.m_t,
-                rejected: vec![(bracket, rejection)],
-            },
-        })?;
+        let found =
+            in_pool(|| shooting::root_near(&problem, w_guess, &self.shooting)).map_err(|e| match e {
+                NearFailure::NoSignChange(n) => SieveError::NoQuasiSteadyState {
+                    m_t: self.scene.flow.m_t,
+                    w_min: n.reach.0,
+                    w_max: n.reach.1,
+                    points: n.points,
+                    evaluated: n.evaluated,
+                    r_first: n.residuals.0,
+                    r_last: n.residuals.1,
+                },
+                NearFailure::Rejected { bracket, rejection } => SieveError::AllRejected {
+                    m_t: self.scene.flow.m_t,
+                    rejected: vec![(bracket, rejection)],
+                },
+            })?;
         self.accept(found)
     }
 
@@ -197,8 +199,10 @@ impl Model {
         t_star_at: &[f64],
         cfg: &MarchConfig,
     ) -> Result<DrainHistory, SieveError> {
-        let mut system = Drain { model: self };
-        self.run_history(&mut system, m_end, t_star_at, cfg, |s: &QuasiSteady| (s, None))
+        in_pool(|| {
+            let mut system = Drain { model: self };
+            self.run_history(&mut system, m_end, t_star_at, cfg, |s: &QuasiSteady| (s, None))
+        })
     }
 
     /// The draining history when the vibration intensity follows α_opt(m_t) at every instant
@@ -216,18 +220,20 @@ impl Model {
         range: (f64, f64),
         opt: &MinimizeConfig,
     ) -> Result<DrainHistory, SieveError> {
-        let mut system = OptimalDrain {
-            model: self,
-            range,
-            cfg: *opt,
-        };
-        self.run_history(
-            &mut system,
-            m_end,
-            t_star_at,
-            cfg,
-            |(s, a): &(QuasiSteady, f64)| (s, Some(*a)),
-        )
+        in_pool(|| {
+            let mut system = OptimalDrain {
+                model: self,
+                range,
+                cfg: *opt,
+            };
+            self.run_history(
+                &mut system,
+                m_end,
+                t_star_at,
+                cfg,
+                |(s, a): &(QuasiSteady, f64)| (s, Some(*a)),
+            )
+        })
     }
 
     /// The march of a history and its points, for any rate system whose state holds a

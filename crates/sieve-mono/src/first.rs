@@ -54,11 +54,15 @@ impl FirstOrder<'_> {
     fn fields(&self, y: f64) -> Result<Fields, SieveError> {
         let m = self.model;
         let z = self.state.base.depth - y;
-        let st: [f64; N_STATE] = self.state.shot().trajectory.at(z).ok_or(SieveError::OutOfRange {
-            key: "Y",
-            value: y,
-            range: "[0, depth]",
-        })?;
+        let st: [f64; N_STATE] = self
+            .state
+            .shot()
+            .state_at_depth(z)
+            .ok_or(SieveError::OutOfRange {
+                key: "Y",
+                value: y,
+                range: "[0, depth]",
+            })?;
         let co = m.closure.eval_logit(st[0])?;
         let nu = co.nu();
         let w = st[1].exp();
@@ -182,8 +186,8 @@ impl Corrected {
         }
         let p1 = self.trajectory.at(y)?[0];
         let z = self.zeroth.base.depth - y;
-        let end = self.zeroth.shot().trajectory.xs.last().copied()?;
-        let st = self.zeroth.shot().trajectory.at(z.min(end))?;
+        let end = self.zeroth.shot().end_depth();
+        let st = self.zeroth.shot().state_at_depth(z.min(end))?;
         Some(st[3] + p1)
     }
 }

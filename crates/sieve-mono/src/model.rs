@@ -5,14 +5,21 @@
 //! (the sign of the dissipation term of (6.29) corrected, `docs/errata.md`): with H₀ = w₀'/w₀
 //! (so that 𝒯₀' = 2𝒯₀H₀, (6.28)), ν₀' from (6.30) and H₀' from (6.29). It is integrated from
 //! the free surface (ν = `flow.nu_top`, H = 0 so that Q = 0, (6.31)) down in the depth
-//! z = β − Y until it holds the hold-up m_t (6.23), with the state
+//! z = β − Y until it holds the hold-up m_t (6.23), in the coordinate s = ln P: by
+//! hydrostatics (6.24) P = P_top + m, with m the hold-up above, so dz/ds = P/ν and the column
+//! ends at s = ln(P_top + m_t). Why: a deep bed's free surface is a dilute layer whose
+//! thickness is its temperature (m_t = 20: 𝒯 ≈ 2e-9), above a cold, nearly packed layer in
+//! which the state is a power law in z over many decades. In z both need a fixed number of
+//! steps per decade; in ln P the dilute layer's ν is exponential in z but linear in s, and
+//! the packed layer's power laws are linear in s too (m_t = 20 at rtol 1e-9: 303 steps in z,
+//! 218 in ln P; at m_t = 4, where the bed is shallow and warm, 96 and 108). The state is
 //!
 //! | component | variable | why |
 //! |---|---|---|
 //! | x | ln(ν/(ν_m − ν)) | resolves both the dilute top and the nearly packed, very cold layer of deep beds: an absolute error in x is a relative one in ν and in ν_m − ν |
 //! | ln w | ln √𝒯 | w falls many decades to the free surface of a deep bed |
 //! | H | w'/w | finite throughout (0 at the free surface) |
-//! | m | ∫ν dz | the hold-up reached (event m = m_t) |
+//! | z | ∫(P/ν) ds | the depth (β at the end) |
 //! | g | ∫Γ dz | the energy dissipated above (a quadrature: the global energy balance) |
 //!
 //! # The sieve
@@ -165,17 +172,99 @@ pub struct BaseState {
 /// One shot: the trajectory from the free surface and how it ended.
 #[derive(Debug, Clone)]
 pub struct Shot {
-    /// The trajectory in the depth z (states as in the module docs).
+    /// The trajectory in s = ln P with the state [x, ln w, H, z, ∫Γ] (module docs);
+    /// [`Shot::state_at_depth`] reads it in the depth z.
     pub trajectory: Trajectory<N_STATE>,
+    /// P at the free surface, P_top = ν_top(1 + 4G)𝒯 at w_top (the hold-up above s is
+    /// e^s − P_top).
+    pub surface_pressure: f64,
     /// How it ended.
     pub stop: StopReason,
     /// The free-surface temperature it started from.
     pub w_top: f64,
+    /// ν_m of the closure (reads ν from the logit).
+    nu_m: f64,
 }
 
-/// The column ODE in the depth z (d/dz = −d/dY).
+/// The state in the depth layout [x, ln w, H, m, ∫Γ] (m the hold-up above) of the
+/// trajectory point (s, y).
+fn depth_layout(p_top: f64, s: f64, y: &[f64; N_STATE]) -> [f64; N_STATE] {
+    [y[0], y[1], y[2], s.exp() - p_top, y[4]]
+}
+
+impl Shot {
+    /// The depth at which the shot ended (0 for an empty trajectory).
+    #[must_use]
+    pub fn end_depth(&self) -> f64 {
+        self.trajectory.ys.last().map_or(0.0, |y| y[3])
+    }
+
+    /// The end state in the depth layout [x, ln w, H, m, ∫Γ] (m the hold-up above).
+    #[must_use]
+    pub fn end_state(&self) -> Option<[f64; N_STATE]> {
+        let (&s, y) = (self.trajectory.xs.last()?, self.trajectory.ys.last()?);
+        Some(depth_layout(self.surface_pressure, s, y))
+    }
+
+    /// The state at depth z ∈ [0, end depth] in the depth layout [x, ln w, H, m, ∫Γ] (m the
+    /// hold-up above): the trajectory point whose z is z, by Newton's method on the dense
+    /// output (dz/ds = P/ν > 0), safeguarded by bisection within its step. `None` outside the
+    /// integrated range or from a shot that kept no trajectory.
+    #[must_use]
+    pub fn state_at_depth(&self, z: f64) -> Option<[f64; N_STATE]> {
+        let tr = &self.trajectory;
+        let (first, last) = (tr.ys.first()?, tr.ys.last()?);
+        if !(first[3]..=last[3]).contains(&z) {
+            return None;
+        }
+        // The step whose depth range holds z.
+        let i = tr
+            .ys
+            .partition_point(|y| y[3] <= z)
+            .saturating_sub(1)
+            .min(tr.xs.len() - 1);
+        if tr.ys[i][3] == z || i + 1 == tr.xs.len() {
+            return Some(depth_layout(self.surface_pressure, tr.xs[i], &tr.ys[i]));
+        }
+        let (mut lo, mut hi) = (tr.xs[i], tr.xs[i + 1]);
+        let (z0, z1) = (tr.ys[i][3], tr.ys[i + 1][3]);
+        let mut s = lo + (hi - lo) * ((z - z0) / (z1 - z0)).clamp(0.0, 1.0);
+        let mut y = tr.at(s)?;
+        for _ in 0..60 {
+            let f = y[3] - z;
+            if f > 0.0 {
+                hi = s;
+            } else {
+                lo = s;
+            }
+            let nu = self.nu_of(y[0]);
+            let slope = s.exp() / nu;
+            let mut next = s - f / slope;
+            if !(next > lo && next < hi) {
+                next = 0.5 * (lo + hi);
+            }
+            if (next - s).abs() <= 4.0 * f64::EPSILON * s.abs().max(1.0) || hi - lo <= 0.0 {
+                s = next;
+                y = tr.at(s)?;
+                break;
+            }
+            s = next;
+            y = tr.at(s)?;
+        }
+        Some(depth_layout(self.surface_pressure, s, &y))
+    }
+
+    /// ν at the logit x (Newton's slope in [`Shot::state_at_depth`]).
+    fn nu_of(&self, x: f64) -> f64 {
+        self.nu_m / (1.0 + (-x).exp())
+    }
+}
+
+/// The column ODE in s = ln P (dz/ds = P/ν; d/dz = −d/dY).
 struct Column<'a> {
     model: &'a Model,
+    /// P_top: the hold-up above s is e^s − P_top.
+    p_top: f64,
     target: f64,
     /// Integrate the dissipation ∫Γ dz (the full shot's energy balance); residual-only shots
     /// skip it (a quadrature: the other components' steps are the same either way).
@@ -190,15 +279,24 @@ impl OdeSystem<N_STATE> for Column<'_> {
         [1.0, 1.0, 1.0, 1.0, 0.0]
     }
 
-    /// The hold-up integral runs from 0 to m_t: its absolute tolerance scales with
-    /// min(1, m_t) (as Chapter 4's, issue 9); the others are controlled absolutely.
+    /// The depth of a small hold-up is small: its absolute tolerance scales with min(1, m_t)
+    /// (as Chapter 4's hold-up integral, issue 9); the others are controlled absolutely.
     fn atol_scales(&self) -> [f64; N_STATE] {
         [1.0, 1.0, 1.0, self.target.min(1.0), 1.0]
     }
 
-    fn rhs(&self, z: f64, y: &[f64; N_STATE]) -> Result<[f64; N_STATE], SieveError> {
+    /// A trial stage whose closure inputs are out of range (w underflowed to 0, a slope
+    /// overflowed) is one step too long: the loose scan tolerance tries long steps, and the
+    /// solution on shorter ones stays in range. Packing stays final (it is a stop, tested by
+    /// the event before the guard).
+    fn stage_error_rejects_step(&self, e: &SieveError) -> bool {
+        matches!(e, SieveError::Kinetic(_))
+    }
+
+    fn rhs(&self, s: f64, y: &[f64; N_STATE]) -> Result<[f64; N_STATE], SieveError> {
         let m = self.model;
-        let co = m.coefficients(z, y, self.target)?;
+        let p = s.exp();
+        let co = m.coefficients(y[3], p - self.p_top, y[0], self.target)?;
         let (nu, gap) = (co.nu(), m.nu_m * co.t());
         let w = y[1].exp();
         // (6.29) corrected and (6.30) are (4.9) and (4.12) at φ = 0, S/P = 0 (χ² = 3(1−e)/𝓜):
@@ -211,8 +309,10 @@ impl OdeSystem<N_STATE> for Column<'_> {
         } else {
             0.0
         };
-        // dx/dν = ν_m/(ν(ν_m − ν)); d/dz = −d/dY.
-        Ok([-dnu * (m.nu_m / (nu * gap)), -y[2], -dh, nu, gamma])
+        // dx/dν = ν_m/(ν(ν_m − ν)); d/dz = −d/dY; dz/ds = P/ν (hydrostatics, dP/dz = ν).
+        let dz_ds = p / nu;
+        let dz = [-dnu * (m.nu_m / (nu * gap)), -y[2], -dh, 1.0, gamma];
+        Ok(dz.map(|d| d * dz_ds))
     }
 }
 
@@ -363,16 +463,16 @@ impl Model {
         Ok(m)
     }
 
-    /// The closure at the state's logit, guarded against packing.
-    fn coefficients(&self, z: f64, y: &[f64; N_STATE], target: f64) -> Result<Coefficients, SieveError> {
+    /// The closure at the logit x, guarded against packing (at depth z, hold-up above m).
+    fn coefficients(&self, z: f64, mass: f64, x: f64, target: f64) -> Result<Coefficients, SieveError> {
         self.closure
-            .eval_logit(y[0])
+            .eval_logit(x)
             .ok()
             .filter(|c| c.t() > PACKING_GUARD * 1e-3)
             .ok_or(SieveError::ReachedPacking {
                 w_top: f64::NAN,
                 depth: z,
-                mass: y[3],
+                mass,
                 target,
             })
     }
@@ -387,9 +487,10 @@ impl Model {
         100.0 * (w2 * (1.0 + m / (nu_top * w2)).ln() + m / self.nu_m + 1.0)
     }
 
-    /// Integrates from the free surface at `w_top` down to the hold-up (the event m = m_t), to
-    /// the packing guard, to the dilution stop or to the depth limit; `store` keeps the dense
-    /// trajectory (profiles), else only the end point.
+    /// Integrates from the free surface at `w_top` down to the hold-up m_t (s = ln(P_top +
+    /// m_t), less the contact layer at the centres), to the packing guard, to the dilution
+    /// stop or to the depth limit; `store` keeps the dense trajectory (profiles), else only the
+    /// end point.
     ///
     /// # Errors
     /// [`SieveError::OutOfRange`] (`w_top`), closure and solver errors.
@@ -406,28 +507,43 @@ impl Model {
         let x_top = (nu_top / (self.nu_m - nu_top)).ln();
         let nu_low = DILUTION_FACTOR * nu_top;
         let x_low = (nu_low / (self.nu_m - nu_low)).ln();
+        let p_top = self.closure.eval(nu_top)?.pressure(w_top)?;
+        if !(p_top.is_finite() && p_top > 0.0) {
+            return Err(SieveError::OutOfRange {
+                key: "w_top",
+                value: w_top,
+                range: "a free-surface pressure that is finite and > 0",
+            });
+        }
+        let (s_top, s_end) = (p_top.ln(), (p_top + target).ln());
         let y0 = [x_top, w_top.ln(), 0.0, 0.0, 0.0];
         let system = Column {
             model: self,
+            p_top,
             target,
             dissipation: store,
         };
         // The hold-up the column itself must hold: m_t, less the contact layer below the
         // centres when the conditions are evaluated there (½ν at the column's end).
         let nu_m = self.nu_m;
-        let layer = move |x: f64| match self.conditions_at {
-            ConditionsAt::Mesh => 0.0,
-            ConditionsAt::Centres => 0.5 * nu_m / (1.0 + (-x).exp()),
-        };
-        let event = |_z: f64, y: &[f64; N_STATE]| {
-            (target - y[3] - layer(y[0]))
-                .min(X_GUARD - y[0])
-                .min(y[0] - x_low)
+        let centres = self.conditions_at == ConditionsAt::Centres;
+        let short = move |s: f64, x: f64| {
+            if centres {
+                target - (s.exp() - p_top) - 0.5 * nu_m / (1.0 + (-x).exp())
+            } else {
+                f64::INFINITY
+            }
         };
         let z_max = self.max_depth(w_top);
+        let event = |s: f64, y: &[f64; N_STATE]| {
+            short(s, y[0])
+                .min(X_GUARD - y[0])
+                .min(y[0] - x_low)
+                .min(z_max - y[3])
+        };
         let run = if store { integrate } else { integrate_to_end };
         let trajectory =
-            run(&system, 0.0, y0, z_max, ode, Some(&event)).map_err(|e| match SieveError::from(e) {
+            run(&system, s_top, y0, s_end, ode, Some(&event)).map_err(|e| match SieveError::from(e) {
                 SieveError::ReachedPacking {
                     depth, mass, target, ..
                 } => SieveError::ReachedPacking {
@@ -439,20 +555,22 @@ impl Model {
                 other => other,
             })?;
         let stop = match trajectory.event {
-            Some((_, y)) => {
-                let (a, b, c) = (target - y[3] - layer(y[0]), X_GUARD - y[0], y[0] - x_low);
-                if a <= b && a <= c {
-                    StopReason::Target
-                } else if b <= c {
-                    StopReason::Packing
-                } else {
-                    StopReason::Diluted
-                }
+            Some((s, y)) => {
+                let g = [short(s, y[0]), X_GUARD - y[0], y[0] - x_low, z_max - y[3]];
+                let k = (0..4).min_by(|&a, &b| g[a].total_cmp(&g[b])).unwrap_or(0);
+                [
+                    StopReason::Target,
+                    StopReason::Packing,
+                    StopReason::Diluted,
+                    StopReason::DepthLimit,
+                ][k]
             }
-            None => StopReason::DepthLimit,
+            None => StopReason::Target,
         };
         Ok(Shot {
             trajectory,
+            surface_pressure: p_top,
+            nu_m,
             stop,
             w_top,
         })
@@ -466,7 +584,7 @@ impl Model {
     /// stopped before m_t; [`SieveError::NegativeShielding`]; closure and rate errors.
     pub fn base(&self, shot: &Shot) -> Result<BaseState, SieveError> {
         let target = self.scene.flow.m_t;
-        let (Some(&z), Some(&y)) = (shot.trajectory.xs.last(), shot.trajectory.ys.last()) else {
+        let Some(y) = shot.end_state() else {
             return Err(SieveError::HoldupNotReached {
                 w_top: shot.w_top,
                 depth: 0.0,
@@ -474,6 +592,7 @@ impl Model {
                 target,
             });
         };
+        let z = shot.end_depth();
         match shot.stop {
             StopReason::Target => {}
             StopReason::Packing => {
@@ -493,7 +612,7 @@ impl Model {
                 });
             }
         }
-        let co = self.coefficients(z, &y, target)?;
+        let co = self.coefficients(z, y[3], y[0], target)?;
         let nu = co.nu();
         let w = y[1].exp();
         let t = w * w;

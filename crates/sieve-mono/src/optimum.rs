@@ -6,6 +6,7 @@
 
 use boundary::spec::{StatisticalVibration, VibrationSpec};
 use solve::minimize::{Bound, Extremum, MinimizeConfig, maximize, maximize_from};
+use solve::pool::in_pool;
 use std::cell::Cell;
 
 use crate::SieveError;
@@ -103,11 +104,13 @@ impl Model {
             });
         }
         let cfg = MinimizeConfig { log: true, ..*cfg };
-        let warm = Cell::new(None);
-        let f = |alpha: f64| self.m_dot_with(StatisticalVibration { alpha, ..v }, &warm);
-        Ok(maximize(f, range.0, range.1, &cfg)
-            .map_err(SieveError::from)?
-            .into())
+        in_pool(|| {
+            let warm = Cell::new(None);
+            let f = |alpha: f64| self.m_dot_with(StatisticalVibration { alpha, ..v }, &warm);
+            Ok(maximize(f, range.0, range.1, &cfg)
+                .map_err(SieveError::from)?
+                .into())
+        })
     }
 
     /// α_opt as [`Self::optimum_alpha`], warm-started from `guess` (no scan: for histories,
@@ -122,11 +125,13 @@ impl Model {
         cfg: &MinimizeConfig,
     ) -> Result<Optimum, SieveError> {
         let v = self.statistical()?;
-        let warm = Cell::new(None);
-        let f = |alpha: f64| self.m_dot_with(StatisticalVibration { alpha, ..v }, &warm);
-        Ok(maximize_from(f, range, guess, cfg)
-            .map_err(SieveError::from)?
-            .into())
+        in_pool(|| {
+            let warm = Cell::new(None);
+            let f = |alpha: f64| self.m_dot_with(StatisticalVibration { alpha, ..v }, &warm);
+            Ok(maximize_from(f, range, guess, cfg)
+                .map_err(SieveError::from)?
+                .into())
+        })
     }
 
     /// The degree of normal vibration V_n² ∈ [0, 3] maximizing ṁ₁ at the scene's α, with
@@ -137,18 +142,20 @@ impl Model {
     pub fn optimum_normal_fraction(&self, cfg: &MinimizeConfig) -> Result<Optimum, SieveError> {
         let v = self.statistical()?;
         let cfg = MinimizeConfig { log: false, ..*cfg };
-        let warm = Cell::new(None);
-        let f = |vn2: f64| {
-            self.m_dot_with(
-                StatisticalVibration {
-                    vn2,
-                    vt2: 3.0 - vn2,
-                    vtau2: 0.0,
-                    ..v
-                },
-                &warm,
-            )
-        };
-        Ok(maximize(f, 0.0, 3.0, &cfg).map_err(SieveError::from)?.into())
+        in_pool(|| {
+            let warm = Cell::new(None);
+            let f = |vn2: f64| {
+                self.m_dot_with(
+                    StatisticalVibration {
+                        vn2,
+                        vt2: 3.0 - vn2,
+                        vtau2: 0.0,
+                        ..v
+                    },
+                    &warm,
+                )
+            };
+            Ok(maximize(f, 0.0, 3.0, &cfg).map_err(SieveError::from)?.into())
+        })
     }
 }

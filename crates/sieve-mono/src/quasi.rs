@@ -4,6 +4,7 @@
 
 use rayon::prelude::*;
 use solve::ode::{Method, OdeConfig};
+use solve::pool::in_pool;
 use solve::shooting::{self, Fidelity, Found, Rejected, Shooting};
 
 use crate::SieveError;
@@ -91,14 +92,15 @@ impl QuasiSteady {
         }
         // Below the evaluation plane (the centres' reading), the layer has the column's end
         // values.
-        let end = self.shot.trajectory.xs.last().copied().unwrap_or(0.0);
-        let s = self.shot.trajectory.at((zb - y).min(end))?;
+        let end = self.shot.end_depth();
+        let s = self.shot.state_at_depth((zb - y).min(end))?;
         Some((nu_m / (1.0 + (-s[0]).exp()), s[1].exp()))
     }
 }
 
 /// The residual for `solve::shooting`: the scan's tolerance, an intermediate one, or the
-/// preset's.
+/// preset's. Scan batches and paired shots run on the machine's cores (the results do not
+/// depend on the number of threads).
 pub(crate) struct SieveShooting<'a> {
     pub(crate) model: &'a Model,
 }
@@ -149,6 +151,22 @@ impl Shooting for SieveShooting<'_> {
     fn values(&self, ws: &[f64], fidelity: Fidelity) -> Vec<Result<f64, SieveError>> {
         ws.par_iter().map(|&w| self.value(w, fidelity)).collect()
     }
+
+    fn pair(&self, [x0, x1]: [f64; 2], fidelity: Fidelity) -> [Result<f64, SieveError>; 2] {
+        let (a, b) = rayon::join(|| self.value(x0, fidelity), || self.value(x1, fidelity));
+        [a, b]
+    }
+
+    fn shot_and_value(
+        &self,
+        x0: f64,
+        x1: f64,
+    ) -> (
+        Result<(f64, (Shot, BaseState)), SieveError>,
+        Result<f64, SieveError>,
+    ) {
+        rayon::join(|| self.shot(x0), || self.value(x1, Fidelity::Full))
+    }
 }
 
 impl Model {
@@ -163,6 +181,10 @@ impl Model {
     /// [`SieveError::AllRejected`] when every root failed a check; solver errors for bad
     /// settings.
     pub fn solve(&self) -> Result<QuasiSteadyStates, SieveError> {
+        in_pool(|| self.solve_in_pool())
+    }
+
+    fn solve_in_pool(&self) -> Result<QuasiSteadyStates, SieveError> {
         let problem = SieveShooting { model: self };
         let roots = shooting::all_roots(&problem, &self.shooting, |f| self.accept(f))?;
         if roots.accepted.is_empty() && !roots.rejected.is_empty() {

@@ -113,7 +113,7 @@ impl Sensitivity {
             // the unperturbed state's own surface (the corrected height L of a deep bed lies
             // within a few hundredths of it).
             let z = (s.base.depth - y).max(0.0);
-            let st = s.shot().trajectory.at(z)?;
+            let st = s.shot().state_at_depth(z)?;
             let nu = self.nu_m / (1.0 + (-st[0]).exp());
             let w = st[1].exp();
             v[k] = [st[3], nu, w * w];

@@ -18,6 +18,8 @@
 //! - [`minimize`]: the extremum of a scalar f(x) on [a, b] (α_opt of Chapter 6): a coarse
 //!   scan for the best of several local extrema, then Brent's minimizer with its final bracket
 //!   reported, and an extremum at an end of the interval reported as such.
+//! - [`pool`]: runs a solve on the rayon pool once, so that its paired shots and scan
+//!   batches join cheaply.
 //! - [`continuation`]: follows r(x, p) = 0 through folds and locates the folds.
 //! - [`march`]: error-controlled time marching of a quasi-steady state dm/dt = −ṁ(m) whose
 //!   every rate is a steady solve (eq. (6.35)), warm-started, with events (the time to reach
@@ -69,6 +71,7 @@ pub mod march;
 pub mod minimize;
 pub mod newton;
 pub mod ode;
+pub mod pool;
 pub mod root;
 pub mod shooting;
 

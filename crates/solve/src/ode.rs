@@ -32,6 +32,17 @@ pub trait OdeSystem<const N: usize> {
     fn atol_scales(&self) -> [f64; N] {
         [1.0; N]
     }
+
+    /// Whether the error `e` of a Dormand–Prince trial stage rejects the step (retried
+    /// shorter, as a non-finite stage is) instead of ending the integration: for a system whose
+    /// domain ends (a packing limit) where a long trial step may reach past it while the
+    /// solution, on shorter steps, stops at an event before it. When the step cannot shrink
+    /// further, the last such error is returned. Errors at accepted points always end the
+    /// integration. Default: never.
+    fn stage_error_rejects_step(&self, e: &Self::Error) -> bool {
+        let _ = e;
+        false
+    }
 }
 
 /// An event function g(x, y): the integration stops where it crosses zero.
@@ -410,6 +421,7 @@ fn run<const N: usize, S: OdeSystem<N>>(
     let mut ctx = Ctx {
         system,
         evals: 0,
+        stage_error: None,
         event,
         store,
     };
@@ -427,6 +439,9 @@ fn run<const N: usize, S: OdeSystem<N>>(
 struct Ctx<'a, const N: usize, S: OdeSystem<N>> {
     system: &'a S,
     evals: usize,
+    /// The error of the last trial stage that rejected its step
+    /// ([`OdeSystem::stage_error_rejects_step`]), cleared by an accepted step.
+    stage_error: Option<S::Error>,
     event: Option<Event<'a, N>>,
     /// Keep every accepted point and its continuous extension ([`integrate`]); else only
     /// the ends ([`integrate_to_end`]).
@@ -509,8 +524,11 @@ impl<const N: usize, S: OdeSystem<N>> Ctx<'_, N, S> {
         }
         .min(span);
         let y1 = axpy(y0, dir * h0, [1.0], [f0]);
-        let Some(f1) = self.f(x0 + dir * h0, &y1)? else {
-            return Ok(h0);
+        let f1 = match self.f(x0 + dir * h0, &y1) {
+            Ok(Some(f1)) => f1,
+            Ok(None) => return Ok(h0),
+            Err(SolveError::System(e)) if self.system.stage_error_rejects_step(&e) => return Ok(h0),
+            Err(e) => return Err(e),
         };
         let d2 = rms(&|j| (f1[j] - f0[j]) / sk(j)) / h0;
         let m = d1.max(d2);
@@ -563,7 +581,10 @@ impl<const N: usize, S: OdeSystem<N>> Ctx<'_, N, S> {
                 return Err(SolveError::MaxSteps { steps: max_steps, x });
             }
             if h.abs() <= 10.0 * f64::EPSILON * x.abs() || h.abs() < f64::MIN_POSITIVE {
-                return Err(SolveError::StepSizeTooSmall { x, step: h.abs() });
+                return Err(match self.stage_error.take() {
+                    Some(e) => SolveError::System(e),
+                    None => SolveError::StepSizeTooSmall { x, step: h.abs() },
+                });
             }
             let mut last = false;
             if (x + 1.01 * h - x_end) * dir >= 0.0 {
@@ -606,6 +627,7 @@ impl<const N: usize, S: OdeSystem<N>> Ctx<'_, N, S> {
                 continue;
             }
             steps += 1;
+            self.stage_error = None;
             err_sum += est.iter().fold(0.0_f64, |m, e| m.max(e.abs()));
             let dense_output = || -> [[f64; N]; 5] {
                 let dense = combine(h, [D1, D3, D4, D5, D6, D7], [&k1, &k3, &k4, &k5, &k6, &k7]);
@@ -695,9 +717,14 @@ impl<const N: usize, S: OdeSystem<N>> Ctx<'_, N, S> {
     > {
         macro_rules! stage {
             ($x:expr, $y:expr) => {
-                match self.f($x, &$y)? {
-                    Some(k) => k,
-                    None => return Ok(None),
+                match self.f($x, &$y) {
+                    Ok(Some(k)) => k,
+                    Ok(None) => return Ok(None),
+                    Err(SolveError::System(e)) if self.system.stage_error_rejects_step(&e) => {
+                        self.stage_error = Some(e);
+                        return Ok(None);
+                    }
+                    Err(e) => return Err(e),
                 }
             };
         }

@@ -382,3 +382,49 @@ fn integrate_to_end_matches_integrate() {
         assert_eq!(b.at(0.5 * (x0 + x1)), None);
     }
 }
+
+/// y' = −y on y > 0.2, refusing states below (a domain that ends): with
+/// `stage_error_rejects_step`, trial stages that reach past it reject their step.
+struct Domain {
+    rejects: bool,
+}
+impl OdeSystem<1> for Domain {
+    type Error = Refused;
+    fn rhs(&self, x: f64, y: &[f64; 1]) -> Result<[f64; 1], Refused> {
+        if y[0] < 0.2 { Err(Refused(x)) } else { Ok([-y[0]]) }
+    }
+    fn stage_error_rejects_step(&self, _e: &Refused) -> bool {
+        self.rejects
+    }
+}
+
+#[test]
+fn stage_errors_can_reject_the_step() {
+    // The solution e^{−x} stays in the domain until x = ln 5 ≈ 1.609; a first step of 1.5
+    // from x = 0 has stages below 0.2 (the Euler stage at x = 0.3 is fine, later ones are
+    // not for a long step), but the solution to x = 1.5 does not leave the domain.
+    let cfg = OdeConfig {
+        method: Method::DormandPrince {
+            rtol: 1e-10,
+            atol: 1e-12,
+            initial_step: Some(1.5),
+            max_steps: 10_000,
+        },
+    };
+    // Without the hook the long trial step's stage error ends the integration.
+    let stiff = integrate(&Domain { rejects: false }, 0.0, [1.0], 1.5, &cfg, None);
+    let with = integrate(&Domain { rejects: true }, 0.0, [1.0], 1.5, &cfg, None).expect("in the domain");
+    let end = with.ys.last().expect("end")[0];
+    assert!((end - (-1.5f64).exp()).abs() < 1e-9, "{end}");
+    assert!(with.info.rejected >= 1);
+    if let Ok(t) = &stiff {
+        // A long first step that happened to stay in the domain would make this test vacuous.
+        panic!("the first step should have left the domain: {:?}", t.info);
+    }
+    // Past the end of the domain the step cannot shrink onto a valid stage: the last stage
+    // error is returned, not a step-size failure.
+    match integrate(&Domain { rejects: true }, 0.0, [1.0], 3.0, &cfg, None) {
+        Err(SolveError::System(Refused(x))) => assert!((x - 5f64.ln()).abs() < 1e-6, "{x}"),
+        other => panic!("{other:?}"),
+    }
+}
