@@ -182,8 +182,6 @@ pub struct Shot {
     pub stop: StopReason,
     /// The free-surface temperature it started from.
     pub w_top: f64,
-    /// ν_m of the closure (reads ν from the logit).
-    nu_m: f64,
 }
 
 /// The state in the depth layout [x, ln w, H, m, ∫Γ] (m the hold-up above) of the
@@ -207,56 +205,13 @@ impl Shot {
     }
 
     /// The state at depth z ∈ [0, end depth] in the depth layout [x, ln w, H, m, ∫Γ] (m the
-    /// hold-up above): the trajectory point whose z is z, by Newton's method on the dense
-    /// output (dz/ds = P/ν > 0), safeguarded by bisection within its step. `None` outside the
+    /// hold-up above): the point of the dense output whose z is z
+    /// ([`Trajectory::where_component`], z increasing along the shot). `None` outside the
     /// integrated range or from a shot that kept no trajectory.
     #[must_use]
     pub fn state_at_depth(&self, z: f64) -> Option<[f64; N_STATE]> {
-        let tr = &self.trajectory;
-        let (first, last) = (tr.ys.first()?, tr.ys.last()?);
-        if !(first[3]..=last[3]).contains(&z) {
-            return None;
-        }
-        // The step whose depth range holds z.
-        let i = tr
-            .ys
-            .partition_point(|y| y[3] <= z)
-            .saturating_sub(1)
-            .min(tr.xs.len() - 1);
-        if tr.ys[i][3] == z || i + 1 == tr.xs.len() {
-            return Some(depth_layout(self.surface_pressure, tr.xs[i], &tr.ys[i]));
-        }
-        let (mut lo, mut hi) = (tr.xs[i], tr.xs[i + 1]);
-        let (z0, z1) = (tr.ys[i][3], tr.ys[i + 1][3]);
-        let mut s = lo + (hi - lo) * ((z - z0) / (z1 - z0)).clamp(0.0, 1.0);
-        let mut y = tr.at(s)?;
-        for _ in 0..60 {
-            let f = y[3] - z;
-            if f > 0.0 {
-                hi = s;
-            } else {
-                lo = s;
-            }
-            let nu = self.nu_of(y[0]);
-            let slope = s.exp() / nu;
-            let mut next = s - f / slope;
-            if !(next > lo && next < hi) {
-                next = 0.5 * (lo + hi);
-            }
-            if (next - s).abs() <= 4.0 * f64::EPSILON * s.abs().max(1.0) || hi - lo <= 0.0 {
-                s = next;
-                y = tr.at(s)?;
-                break;
-            }
-            s = next;
-            y = tr.at(s)?;
-        }
+        let (s, y) = self.trajectory.where_component(3, z)?;
         Some(depth_layout(self.surface_pressure, s, &y))
-    }
-
-    /// ν at the logit x (Newton's slope in [`Shot::state_at_depth`]).
-    fn nu_of(&self, x: f64) -> f64 {
-        self.nu_m / (1.0 + (-x).exp())
     }
 }
 
@@ -570,7 +525,6 @@ impl Model {
         Ok(Shot {
             trajectory,
             surface_pressure: p_top,
-            nu_m,
             stop,
             w_top,
         })

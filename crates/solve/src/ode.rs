@@ -225,6 +225,121 @@ impl<const N: usize> Trajectory<N> {
     }
 }
 
+impl<const N: usize> Trajectory<N> {
+    /// The point (x, y) where component `j`, monotone along the trajectory, takes `value` on
+    /// the continuous extension: the step whose stored ends bracket it, then Newton's method on
+    /// that step's polynomial with its exact derivative, safeguarded by bisection (a few
+    /// polynomial evaluations; for reading a solution in another variable, e.g. a depth
+    /// integrated as a state). `None` for `j` ≥ N, a non-finite value, a value outside the
+    /// component's range at the stored points, or, between stored points, a trajectory from
+    /// [`integrate_to_end`].
+    #[must_use]
+    pub fn where_component(&self, j: usize, value: f64) -> Option<(f64, [f64; N])> {
+        if j >= N || !value.is_finite() {
+            return None;
+        }
+        let (first, last) = (self.ys.first()?[j], self.ys.last()?[j]);
+        let inc = last >= first;
+        if !((first.min(last))..=(first.max(last))).contains(&value) {
+            return None;
+        }
+        let n = self.xs.len();
+        let i = self
+            .ys
+            .partition_point(|y| if inc { y[j] <= value } else { y[j] >= value })
+            .saturating_sub(1)
+            .min(n.saturating_sub(2));
+        if self.ys[i][j] == value || n < 2 {
+            return Some((self.xs[i], self.ys[i]));
+        }
+        if self.ys[i + 1][j] == value {
+            return Some((self.xs[i + 1], self.ys[i + 1]));
+        }
+        if self.segments.len() + 1 != n {
+            return None;
+        }
+        let seg = &self.segments[i];
+        let (x0, y0, y1) = (self.xs[i], &self.ys[i], &self.ys[i + 1]);
+        let h = match seg {
+            Segment::Dopri { h, .. } | Segment::Hermite { h, .. } => *h,
+        };
+        if h == 0.0 {
+            return Some((x0, *y0));
+        }
+        // The step may end short of its polynomial's θ = 1 (an event).
+        let t_end = (self.xs[i + 1] - x0) / h;
+        let eval = |t: f64| -> ([f64; N], f64) {
+            match seg {
+                Segment::Dopri { r, .. } => (dopri_dense(r, t), dopri_dense_slope(r, t, j)),
+                Segment::Hermite { f0, f1, .. } => (
+                    hermite(y0, y1, f0, f1, h, t),
+                    hermite_slope(y0, y1, f0, f1, h, t, j),
+                ),
+            }
+        };
+        let (g_lo, g_hi) = (y0[j] - value, y1[j] - value);
+        if (g_lo > 0.0) == (g_hi > 0.0) {
+            return None;
+        }
+        let (mut lo, mut hi) = (0.0, t_end);
+        let mut t = t_end * (value - y0[j]) / (y1[j] - y0[j]);
+        let mut y = eval(t).0;
+        for _ in 0..60 {
+            let (yt, slope) = eval(t);
+            y = yt;
+            let g = y[j] - value;
+            if g == 0.0 {
+                break;
+            }
+            if (g > 0.0) == (g_lo > 0.0) {
+                lo = t;
+            } else {
+                hi = t;
+            }
+            let mut next = t - g / slope;
+            if !(next > lo && next < hi) {
+                next = 0.5 * (lo + hi);
+            }
+            let done = (next - t).abs() <= 4.0 * f64::EPSILON * t_end.max(t.abs());
+            t = next;
+            if done || hi - lo <= 4.0 * f64::EPSILON * t_end {
+                y = eval(t).0;
+                break;
+            }
+        }
+        Some((x0 + t * h, y))
+    }
+}
+
+/// d/dt of component `j` of [`dopri_dense`].
+fn dopri_dense_slope<const N: usize>(r: &[[f64; N]; 5], t: f64, j: usize) -> f64 {
+    let s = 1.0 - t;
+    let c = r[3][j] + s * r[4][j];
+    let b = r[2][j] + t * c;
+    let a = r[1][j] + s * b;
+    let dc = -r[4][j];
+    let db = c + t * dc;
+    let da = -b + s * db;
+    a + t * da
+}
+
+/// d/dt of component `j` of [`hermite`].
+fn hermite_slope<const N: usize>(
+    y0: &[f64; N],
+    y1: &[f64; N],
+    f0: &[f64; N],
+    f1: &[f64; N],
+    h: f64,
+    t: f64,
+    j: usize,
+) -> f64 {
+    let d00 = 6.0 * t * t - 6.0 * t;
+    let d10 = 3.0 * t * t - 4.0 * t + 1.0;
+    let d01 = -d00;
+    let d11 = 3.0 * t * t - 2.0 * t;
+    d00 * y0[j] + d10 * h * f0[j] + d01 * y1[j] + d11 * h * f1[j]
+}
+
 pub(crate) fn hermite<const N: usize>(
     y0: &[f64; N],
     y1: &[f64; N],

@@ -864,19 +864,26 @@ pub fn bracket_near<P: Shooting>(
     let mut reach_r = (r0.unwrap_or(f64::NAN), r0.unwrap_or(f64::NAN));
     let mut evaluated = usize::from(r0.is_some());
     while bracket.is_none() && sides.iter().any(Option::is_some) && points < cfg.near_evaluations {
+        // This ring's points: both sides at once (a pair, on two cores) where both are alive.
+        let xs = [(guess / q).max(a), (guess * q).min(b)];
+        let live: [bool; 2] = std::array::from_fn(|k| sides[k].is_some_and(|(x0, _)| xs[k] != x0));
+        let values: [Option<f64>; 2] = match live {
+            [true, true] => problem
+                .pair(xs, Fidelity::Scan)
+                .map(|v| v.ok().filter(|v| v.is_finite())),
+            [true, false] => [r(xs[0]), None],
+            [false, true] => [None, r(xs[1])],
+            [false, false] => [None, None],
+        };
         for (k, side) in sides.iter_mut().enumerate() {
             let Some((x0, f0)) = *side else { continue };
-            let x = if k == 0 {
-                (guess / q).max(a)
-            } else {
-                (guess * q).min(b)
-            };
-            if x == x0 {
+            let x = xs[k];
+            if !live[k] {
                 *side = None;
                 continue;
             }
             points += 1;
-            *side = r(x).map(|f| (x, f));
+            *side = values[k].map(|f| (x, f));
             if let Some((_, f)) = *side {
                 evaluated += 1;
                 if k == 0 {

@@ -428,3 +428,29 @@ fn stage_errors_can_reject_the_step() {
         other => panic!("{other:?}"),
     }
 }
+
+#[test]
+fn a_monotone_component_is_inverted_on_the_dense_output() {
+    // y0 = e^x (increasing), y1 = e^{−x} (decreasing), y2 = sin x (not monotone: unused).
+    let sys = F(|x: f64, y: &[f64; 3]| [y[0], -y[1], x.cos()]);
+    let ev = |_x: f64, y: &[f64; 3]| 5.0 - y[0];
+    for (cfg, tol) in [(dp(1e-10, 1e-12), 1e-8), (rk4(0.01), 1e-7)] {
+        let tr = integrate(&sys, 0.0, [1.0, 1.0, 0.0], 3.0, &cfg, Some(&ev)).expect("integrates");
+        // The event cut the last step short at x = ln 5.
+        let end = *tr.xs.last().expect("end");
+        assert!((end - 5f64.ln()).abs() < 1e-8);
+        for v in [1.0, 1.3, 2.0, 3.7, 4.999] {
+            let (x, y) = tr.where_component(0, v).expect("inside");
+            assert!((x - v.ln()).abs() < tol, "{v}: {x}");
+            assert!((y[0] - v).abs() < 1e-12 * v.max(1.0), "{v}: {y:?}");
+            let (x1, y1) = tr.where_component(1, 1.0 / v).expect("inside");
+            assert!((x1 - v.ln()).abs() < tol, "{v}: {x1}");
+            assert!((y1[0] - v).abs() < tol * v, "{y1:?}");
+        }
+        // Outside the range, or an unknown component.
+        assert!(tr.where_component(0, 0.9).is_none());
+        assert!(tr.where_component(0, 5.1).is_none());
+        assert!(tr.where_component(3, 2.0).is_none());
+        assert!(tr.where_component(0, f64::NAN).is_none());
+    }
+}
