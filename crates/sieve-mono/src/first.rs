@@ -21,7 +21,7 @@
 
 use boundary::sieve::first_order::{Perturbation, ZerothOrder};
 use kinetic::Coefficients;
-use solve::ode::{Method, OdeConfig, OdeSystem, Trajectory, integrate};
+use solve::ode::{Method, OdeConfig, OdeSystem, Trajectory, integrate, integrate_to_end};
 
 use crate::SieveError;
 use crate::model::{Model, N_STATE};
@@ -50,18 +50,20 @@ struct FirstOrder<'a> {
 
 const SQRT_PI: f64 = 1.772_453_850_905_516;
 
+/// How far above β (in scale heights w_top² of the free surface's atmosphere) the corrected
+/// surface L is searched: P₀ + P₁ reaches P_top within it unless P₁(β)/P_top > e^60.
+const ATMOSPHERE_HEIGHTS: f64 = 60.0;
+
 impl FirstOrder<'_> {
     fn fields(&self, y: f64) -> Result<Fields, SieveError> {
         let m = self.model;
-        let z = self.state.base.depth - y;
         let st: [f64; N_STATE] = self
             .state
-            .shot()
-            .state_at_depth(z)
+            .state_at_height(y, m.nu_m)
             .ok_or(SieveError::OutOfRange {
                 key: "Y",
                 value: y,
-                range: "[0, depth]",
+                range: "[0, inf)",
             })?;
         let co = m.closure.eval_logit(st[0])?;
         let nu = co.nu();
@@ -178,16 +180,15 @@ pub struct Corrected {
 }
 
 impl Corrected {
-    /// The corrected pressure P₀ + P₁ at height `y` ∈ [0, L] (the hold-up above y).
+    /// The corrected pressure P₀ + P₁ − P_top at height `y` ∈ [0, L]: the hold-up above y
+    /// (0 at L).
     #[must_use]
     pub fn pressure_at(&self, y: f64) -> Option<f64> {
         if !(0.0..=self.depth).contains(&y) {
             return None;
         }
         let p1 = self.trajectory.at(y)?[0];
-        let z = self.zeroth.base.depth - y;
-        let end = self.zeroth.shot().end_depth();
-        let st = self.zeroth.shot().state_at_depth(z.min(end))?;
+        let st = self.zeroth.state_at_height(y, self.sens.nu_m)?;
         Some(st[3] + p1)
     }
 }
@@ -227,9 +228,14 @@ impl Model {
             state,
             sens: &sens,
         };
-        // Up to the state's own free surface (the sensitivity extends above the perturbed
-        // states' surfaces): a deep bed's corrected height lies within hundredths of it.
-        let top = state.base.depth;
+        // The corrected surface L is where P₀ + P₁ falls to the zeroth order's free-surface
+        // pressure P_top (the zeroth order's own surface criterion, ν = ν_top). It lies below β
+        // where P₁ < 0 at the top, above it where P₁ > 0 (a strongly vibrated bed): there the
+        // zeroth order continues as its isothermal atmosphere, in which P₀ + P₁ decays with
+        // the scale height w_top², so L − β ≈ w_top² ln(1 + P₁(β)/P_top); searched up to
+        // ATMOSPHERE_HEIGHTS scale heights above β.
+        let p_top = state.shot().surface_pressure;
+        let top = state.base.depth + ATMOSPHERE_HEIGHTS * state.w_top * state.w_top;
         let f0 = problem.fields(0.0)?;
         let q0_base = state.base.energy_flux;
         let zeroth = ZerothOrder {
@@ -265,7 +271,7 @@ impl Model {
             let r = self.sieve.first_order(&zeroth, &pert(lambda1))?;
             let y0 = [0.0, tau, r.energy_flux];
             let event = |y: f64, s: &[f64; 3]| match problem.fields(y) {
-                Ok(f) => f.pressure + s[0],
+                Ok(f) => f.pressure + s[0] - p_top,
                 Err(_) => f64::NAN,
             };
             let traj = integrate(&problem, 0.0, y0, top, &ode, Some(&event)).map_err(SieveError::from)?;
@@ -303,9 +309,57 @@ impl Model {
         // start is ṁ₁𝒯₀(0), the size of a first-order temperature. A trial whose corrected
         // pressure does not vanish below the free surface (a τ far from the root, with P₁ > 0
         // at the top) is pulled halfway back towards the last good one, at most 30 times.
-        let (mut a, mut b) = (0.0, state.m_dot * f0.t);
-        let mut ra = shot(a)?.residual;
+        let scale = state.m_dot * f0.t;
+        let (mut a, mut b) = (0.0, scale);
         let mut iterations = 2;
+        let mut ra = match shot(a) {
+            Ok(t) => t.residual,
+            // 𝒯₁(0) = 0 is too far from the root for its corrected pressure to vanish (a
+            // strongly vibrated bed: P₁ grows without bound above β). The energy condition
+            // imposed at β instead of L (the same to first order: Q₀(β) = 0 and L − β = O(ε))
+            // is linear in τ: two integrations to β predict τ, and the secant starts there.
+            Err(SieveError::FirstOrder { .. }) => {
+                let at_beta = |tau: f64| -> Result<f64, SieveError> {
+                    let (nu1, _, _) = problem.algebraic(&f0, 0.0, tau)?;
+                    let pert = |lambda: f64| Perturbation {
+                        nu: nu1,
+                        temperature: tau,
+                        lambda,
+                        u: f0.u,
+                        dudy: f0.du,
+                    };
+                    let r0 = self.sieve.first_order(&zeroth, &pert(0.0))?;
+                    let r1 = self.sieve.first_order(&zeroth, &pert(1.0))?;
+                    let lambda1 = -r0.pressure / (r1.pressure - r0.pressure);
+                    let r = self.sieve.first_order(&zeroth, &pert(lambda1))?;
+                    let end = integrate_to_end(
+                        &problem,
+                        0.0,
+                        [0.0, tau, r.energy_flux],
+                        state.base.depth,
+                        &ode,
+                        None,
+                    )
+                    .map_err(SieveError::from)?;
+                    let s = end.ys.last().copied().unwrap_or([f64::NAN; 3]);
+                    let fb = problem.fields(state.base.depth)?;
+                    let q0_b = -2.0 * fb.co.conductivity(fb.t)? * fb.t * fb.big_h;
+                    Ok((q0_b + s[2]) / q0_base.abs().max(f64::MIN_POSITIVE))
+                };
+                let (r0, r1) = (at_beta(0.0)?, at_beta(scale)?);
+                iterations += 2;
+                let tau = scale * r0 / (r0 - r1);
+                if !tau.is_finite() {
+                    return Err(SieveError::FirstOrder {
+                        reason: "the energy condition at the free surface does not depend on T1(0)",
+                        value: r0,
+                    });
+                }
+                (a, b) = (tau, tau + 1e-3 * scale);
+                shot(a)?.residual
+            }
+            Err(e) => return Err(e),
+        };
         let mut retreats = 0;
         // The second start, pulled towards the first while its column diverges (a deep bed's
         // cold top amplifies a too large 𝒯₁(0)).
@@ -315,7 +369,7 @@ impl Model {
                 Err(SieveError::FirstOrder { .. }) if retreats < 30 => {
                     retreats += 1;
                     iterations += 1;
-                    b *= 0.5;
+                    b = a + 0.5 * (b - a);
                 }
                 Err(e) => return Err(e),
             }

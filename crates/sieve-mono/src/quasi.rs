@@ -8,7 +8,7 @@ use solve::pool::in_pool;
 use solve::shooting::{self, Fidelity, Found, Rejected, Shooting};
 
 use crate::SieveError;
-use crate::model::{BaseState, Model, Shot, SolverRecord};
+use crate::model::{BaseState, Model, N_STATE, Shot, SolverRecord};
 
 /// The largest pressure P₀(β)/m_t an accepted state may carry at its free surface: the free
 /// surface at ν = `flow.nu_top` stands for P = 0 (6.31); a hot, thin bed needs a smaller
@@ -95,6 +95,32 @@ impl QuasiSteady {
         let end = self.shot.end_depth();
         let s = self.shot.state_at_depth((zb - y).min(end))?;
         Some((nu_m / (1.0 + (-s[0]).exp()), s[1].exp()))
+    }
+
+    /// The state at any height y ≥ 0 in the depth layout [x, ln w, H, m, ∫Γ] (m: P₀ − P_top,
+    /// the hold-up above y). Up to the free surface β it is the column's (below the evaluation
+    /// plane, its end values); above β the column's dilute top continued as the isothermal
+    /// atmosphere it is there (H = 0, P₀ = νw_top², so ν = ν_top·e^{−(y−β)/w_top²} and
+    /// m = P_top(e^{−(y−β)/w_top²} − 1)): the state a smaller `flow.nu_top` would have
+    /// integrated, where the first-order surface L lies above β. `None` below 0 or
+    /// non-finite.
+    #[must_use]
+    pub fn state_at_height(&self, y: f64, nu_m: f64) -> Option<[f64; N_STATE]> {
+        let zb = self.base.depth;
+        if !(y.is_finite() && y >= 0.0) {
+            return None;
+        }
+        if y <= zb {
+            let end = self.shot.end_depth();
+            return self.shot.state_at_depth((zb - y).min(end));
+        }
+        let top = self.shot.trajectory.ys.first()?;
+        let t = self.w_top * self.w_top;
+        let decay = (-(y - zb) / t).exp();
+        let nu_top = nu_m / (1.0 + (-top[0]).exp());
+        let nu = nu_top * decay;
+        let x = (nu / (nu_m - nu)).ln();
+        Some([x, top[1], 0.0, self.shot.surface_pressure * (decay - 1.0), 0.0])
     }
 }
 

@@ -48,7 +48,7 @@ pub struct Sensitivity {
     states: [QuasiSteady; 4],
     /// The step h.
     pub step: f64,
-    nu_m: f64,
+    pub(crate) nu_m: f64,
 }
 
 /// ∂/∂m_t at one height, each with its error estimate |D(h/2) − D(h)|/3.
@@ -101,19 +101,17 @@ impl Sensitivity {
             .fold(f64::INFINITY, f64::min)
     }
 
-    /// The derivatives at height `y` ≥ 0 (above a perturbed state's free surface, its surface
-    /// values stand in: beyond [`Self::top`] they are the derivatives of a surface layer, not
-    /// of the bed).
+    /// The derivatives at height `y` ≥ 0 (above a perturbed state's free surface, its
+    /// isothermal atmosphere stands in: beyond [`Self::top`] they are the derivatives of a
+    /// surface layer, not of the bed).
     #[must_use]
     pub fn at(&self, y: f64) -> Option<Derivatives> {
         let mut v = [[0.0; 3]; 4];
         for (k, s) in self.states.iter().enumerate() {
-            // Above a perturbed state's free surface it holds no mass: its surface values
-            // (hold-up 0, ν_top, w_top) extend it there, so that the derivatives exist up to
-            // the unperturbed state's own surface (the corrected height L of a deep bed lies
-            // within a few hundredths of it).
-            let z = (s.base.depth - y).max(0.0);
-            let st = s.shot().state_at_depth(z)?;
+            // Above a perturbed state's free surface its isothermal atmosphere continues it
+            // (`QuasiSteady::state_at_height`), so that the derivatives exist up to and above
+            // the unperturbed state's own surface (the corrected height L lies near it).
+            let st = s.state_at_height(y, self.nu_m)?;
             let nu = self.nu_m / (1.0 + (-st[0]).exp());
             let w = st[1].exp();
             v[k] = [st[3], nu, w * w];

@@ -105,8 +105,9 @@ pub(super) fn figures() -> Vec<Figure> {
             "Figure 6.7: The profiles of solid fraction nu, granular temperature w, and mean velocity u for \
              vibrational energy alpha = 1, 2, 3 when V_n^2 = V_t^2 = V_tau^2 = 1, m_t = 4, Delta = 1.1, and \
              e = e_w = .9. Ours: Delta = 1.1 (the caption; the text says Delta = 1 once, at which nothing \
-             passes); corrected profiles to L for alpha = 1, 2; for alpha = 3 sieve-mono finds no \
-             first-order solution and the curve is zeroth order; the plot shows nu against Y.",
+             passes); corrected profiles to L for alpha = 1, 2, 3 (for alpha = 3 the first-order \
+             secant starts from the energy condition imposed at beta, which predicts T1(0)); the plot \
+             shows nu against Y.",
             profiles::fig6_7,
             profiles::check_fig6_7,
         ),

@@ -17,13 +17,17 @@ fn the_corrected_state_meets_its_conditions_at_both_ends() {
     let c = model.first_order(&s, 1e-10, 30).unwrap();
     // (6.56) at L, to the secant's tolerance.
     assert!(c.residual.abs() <= 1e-10, "{c:?}");
-    // (6.54): the corrected pressure vanishes at L, below the zeroth-order free surface
-    // (Figs 6.1, 6.2: the corrected solution has a finite height).
+    // (6.54): the corrected pressure falls to the zeroth order's free-surface pressure P_top
+    // (its own surface criterion, ν = ν_top; the corrected hold-up above L vanishes) at L,
+    // below the zeroth-order free surface (Figs 6.1, 6.2: the corrected solution has a
+    // finite height).
     let last = c.profile.last().unwrap();
+    let p_top = s.shot().surface_pressure;
     assert!(
-        (last[0] - c.depth).abs() < 1e-9 && last[3].abs() < 1e-9 * s.base.pressure,
+        (last[0] - c.depth).abs() < 1e-9 && (last[3] - p_top).abs() < 1e-9 * s.base.pressure,
         "{last:?}"
     );
+    assert!(c.pressure_at(c.depth).unwrap().abs() < 1e-9 * s.base.pressure);
     assert!(
         c.depth < s.base.depth,
         "L = {} vs beta = {}",
@@ -124,4 +128,61 @@ fn a_deep_bed_is_corrected_up_to_just_below_its_zeroth_order_surface() {
         );
         assert!(c.correction > 0.0 && c.correction < 0.01, "{}", c.correction);
     }
+}
+
+#[test]
+fn strongly_vibrated_beds_are_corrected_from_the_energy_condition_at_the_free_surface() {
+    // alpha = 3, 5, 10 at m_t = 4 (Fig 6.7): from T1(0) = 0 the corrected pressure grows
+    // without bound above beta; the energy condition at beta (linear in T1(0)) predicts T1(0)
+    // and the secant converges from there, to a surface L below beta.
+    let mut previous = 0.0;
+    for alpha in [1.0, 3.0, 5.0, 10.0] {
+        let model = Model::new(&scene(1.1, alpha, 4.0)).unwrap();
+        let s = model.unique_state().unwrap();
+        let c = model.first_order(&s, 1e-10, 50).unwrap();
+        assert!(c.residual.abs() <= 1e-10, "alpha {alpha}: {c:?}");
+        assert!(
+            c.depth < s.base.depth,
+            "alpha {alpha}: L {} beta {}",
+            c.depth,
+            s.base.depth
+        );
+        assert!(c.pressure_at(c.depth).unwrap().abs() < 1e-9 * s.base.pressure);
+        // A first-order correction: small, positive, and growing with the vibration.
+        assert!(
+            c.correction > previous && c.correction < 0.02,
+            "alpha {alpha}: {}",
+            c.correction
+        );
+        previous = c.correction;
+    }
+}
+
+#[test]
+fn the_zeroth_order_continues_above_its_surface_as_its_atmosphere() {
+    let model = Model::new(&scene(1.1, 1.0, 4.0)).unwrap();
+    let s = model.unique_state().unwrap();
+    let nu_m = model.scene().material.nu_m;
+    let beta = s.base.depth;
+    let t = s.w_top * s.w_top;
+    let below = s.state_at_height(beta - 1e-9, nu_m).unwrap();
+    let at = s.state_at_height(beta, nu_m).unwrap();
+    let above = s.state_at_height(beta + 1e-9, nu_m).unwrap();
+    for k in 0..4 {
+        assert!(
+            (below[k] - at[k]).abs() < 1e-6 && (above[k] - at[k]).abs() < 1e-6,
+            "{k}: {below:?} {at:?} {above:?}"
+        );
+    }
+    // Hydrostatics in the atmosphere: dm/dy = -nu, and nu decays with the scale height w_top^2.
+    let nu = |y: f64| nu_m / (1.0 + (-s.state_at_height(y, nu_m).unwrap()[0]).exp());
+    for dy in [0.5 * t, 3.0 * t, 10.0 * t] {
+        let y = beta + dy;
+        let h = 1e-4 * t;
+        let dm = (s.state_at_height(y + h, nu_m).unwrap()[3] - s.state_at_height(y - h, nu_m).unwrap()[3])
+            / (2.0 * h);
+        assert!((dm + nu(y)).abs() < 1e-3 * nu(y), "{dm} vs {}", nu(y));
+        assert!((nu(y) / nu(beta) - (-dy / t).exp()).abs() < 1e-9);
+    }
+    assert!(s.state_at_height(-1.0, nu_m).is_none());
 }
