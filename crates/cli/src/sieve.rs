@@ -16,6 +16,7 @@ use crate::report::{Format, num, to_json};
 use granbc::boundary::spec as boundary_spec;
 use granbc::plot::{self, PlotSpec};
 use serde::Serialize;
+use sieve_mono::first::{FIRST_ORDER_ITERATIONS, FIRST_ORDER_TOLERANCE};
 use sieve_mono::scene::{HistoryAlpha, HistorySettings, Order};
 use sieve_mono::{DrainHistory, HistoryStop, Model, QuasiSteady, Scene, SieveError, SolverRecord};
 use solve::march::{MarchConfig, MarchMethod};
@@ -347,6 +348,17 @@ pub struct HistoryPointReport {
     /// α used at this step (`history.alpha = "optimal"`: α_opt(m_t)); absent otherwise.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub alpha: Option<f64>,
+    /// The zeroth-order rate that `m_dot` corrects (`solver.order = "first"`); absent
+    /// otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub m_dot_zeroth: Option<f64>,
+    /// The relative first-order correction (m_dot − m_dot_zeroth)/m_dot_zeroth; absent at
+    /// zeroth order.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub correction: Option<f64>,
+    /// The corrected height L; absent at zeroth order.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub corrected_height: Option<f64>,
 }
 
 /// The history as columns.
@@ -441,6 +453,8 @@ pub struct HistoryReport {
     pub settings: Settings,
     /// `scene` (the scene's α throughout) or `optimal` (α_opt(m_t) at every rate).
     pub alpha: &'static str,
+    /// The order of the rates: `zeroth` (§6.3) or `first` (corrected, §6.4).
+    pub order: Order,
     /// Every accepted step.
     pub points: Vec<HistoryPointReport>,
     /// The history as columns.
@@ -465,11 +479,6 @@ pub enum RunReport {
 
 /// The range of α searched by `optimize` and by optimal histories (the extremes).
 pub const ALPHA_RANGE: (f64, f64) = sieve_mono::optimum::ALPHA_RANGE;
-
-/// The energy-condition tolerance of the first-order correction (relative to |Q₀(0)|).
-pub const FIRST_ORDER_TOLERANCE: f64 = 1e-10;
-/// The secant iterations allowed for the first-order correction.
-pub const FIRST_ORDER_ITERATIONS: usize = 50;
 
 /// The quasi-steady states of a validated scene at `flow.m_t`, with their first-order
 /// corrections when `solver.order = "first"`.
@@ -590,6 +599,9 @@ pub fn run_history(scene: &Scene, h: &HistorySettings) -> Result<HistoryReport, 
             w_base: p.w_base,
             depth: p.depth,
             alpha: p.alpha,
+            m_dot_zeroth: p.first_order.map(|c| c.m_dot_zeroth),
+            correction: p.first_order.map(|c| c.correction),
+            corrected_height: p.first_order.map(|c| c.height),
         })
         .collect();
     Ok(HistoryReport {
@@ -597,6 +609,7 @@ pub fn run_history(scene: &Scene, h: &HistorySettings) -> Result<HistoryReport, 
         scene: scene.clone(),
         settings: Settings::new(model.solver_record(), scene),
         alpha: if h.alpha.is_some() { "optimal" } else { "scene" },
+        order: d.order,
         history: HistoryArrays {
             t: points.iter().map(|p| p.t).collect(),
             m_t: points.iter().map(|p| p.m_t).collect(),
@@ -750,11 +763,19 @@ impl StateReport {
 
 impl HistoryReport {
     /// `history.csv`: `t,m_t,m_dot,w_top,nu_base,w_base,depth` (and `alpha` for an optimal
-    /// history), one row per accepted step.
+    /// history, `m_dot_zeroth,correction,corrected_height` for a corrected one), one row per
+    /// accepted step.
     pub fn history_csv(&self) -> String {
         let optimal = self.alpha == "optimal";
+        let corrected = self.order == Order::First;
         let mut s = String::from("t,m_t,m_dot,w_top,nu_base,w_base,depth");
-        s.push_str(if optimal { ",alpha\n" } else { "\n" });
+        if optimal {
+            s.push_str(",alpha");
+        }
+        if corrected {
+            s.push_str(",m_dot_zeroth,correction,corrected_height");
+        }
+        s.push('\n');
         for p in &self.points {
             let _ = write!(
                 s,
@@ -769,6 +790,11 @@ impl HistoryReport {
             );
             if optimal {
                 let _ = write!(s, ",{}", p.alpha.map_or(String::new(), num));
+            }
+            if corrected {
+                for v in [p.m_dot_zeroth, p.correction, p.corrected_height] {
+                    let _ = write!(s, ",{}", v.map_or(String::new(), num));
+                }
             }
             s.push('\n');
         }
@@ -796,13 +822,17 @@ impl HistoryReport {
         let h = self.scene.history.as_ref();
         let _ = writeln!(
             s,
-            "draining history from m_t = {} to {} ({}): {} accepted steps, {} rejected, {} rate evaluations",
+            "draining history from m_t = {} to {} ({}; {}): {} accepted steps, {} rejected, {} rate evaluations",
             self.scene.flow.m_t,
             h.map_or(f64::NAN, |h| h.m_end),
             if self.alpha == "optimal" {
                 "alpha = alpha_opt(m_t)"
             } else {
                 "the scene's vibration"
+            },
+            match self.order {
+                Order::Zeroth => "zeroth-order rates, section 6.3",
+                Order::First => "first-order corrected rates, section 6.4",
             },
             self.cost.steps,
             self.cost.rejected_steps,
@@ -833,6 +863,16 @@ impl HistoryReport {
                 "m_dot from {:.6e} (t = 0) to {:.6e} (t = {:.6e}, m_t = {:.6})",
                 first.m_dot, last.m_dot, last.t, last.m_t
             );
+            if let (Some(c0), Some(c1)) = (first.correction, last.correction) {
+                let _ = writeln!(
+                    s,
+                    "first-order correction of m_dot: {:+.3} % at m_t = {} to {:+.3} % at m_t = {:.6}",
+                    100.0 * c0,
+                    first.m_t,
+                    100.0 * c1,
+                    last.m_t
+                );
+            }
         }
         s
     }

@@ -9,8 +9,10 @@ use solve::pool::in_pool;
 use solve::shooting::{self, NearFailure};
 
 use crate::SieveError;
+use crate::first::{FIRST_ORDER_ITERATIONS, FIRST_ORDER_TOLERANCE};
 use crate::model::Model;
 use crate::quasi::{QuasiSteady, SieveShooting};
+use crate::scene::Order;
 
 /// One accepted point of a history: a quasi-steady state at the hold-up of that time.
 #[derive(Debug, Clone, PartialEq)]
@@ -31,6 +33,20 @@ pub struct HistoryPoint {
     pub depth: f64,
     /// The vibration intensity used, where the history chose it (α_opt, Fig 6.13).
     pub alpha: Option<f64>,
+    /// The first-order correction of the rate, in a corrected history (`solver.order =
+    /// "first"`): `m_dot` is then the corrected rate.
+    pub first_order: Option<PointCorrection>,
+}
+
+/// The first-order correction (§6.4) of one point of a corrected history.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PointCorrection {
+    /// The zeroth-order rate ṁ₁ (6.34) it corrects.
+    pub m_dot_zeroth: f64,
+    /// (ṁ − ṁ₀)/ṁ₀.
+    pub correction: f64,
+    /// The corrected height L.
+    pub height: f64,
 }
 
 /// Why a history stopped.
@@ -73,6 +89,8 @@ pub struct DrainHistory {
     pub steps: (usize, usize),
     /// The march settings.
     pub config: MarchConfig,
+    /// The order of the rates: zeroth, or first-order corrected (`solver.order`).
+    pub order: Order,
 }
 
 /// The crossing function g(m) = m − m* of a hold-up m* whose time t* is wanted.
@@ -111,30 +129,46 @@ impl MarchSystem<1> for OptimalDrain<'_> {
     }
 }
 
-/// The rate system of the march: −ṁ₁ at each hold-up, warm-started in w_top.
+/// A state of [`Drain`]: the quasi-steady state, its first-order correction (corrected
+/// histories) and the rate used.
+type CorrectedState = (QuasiSteady, Option<PointCorrection>, f64);
+
+/// The rate system of the march: −ṁ₁ at each hold-up, warm-started in w_top; with
+/// `corrected`, the first-order corrected rate (§6.4) of each state.
 struct Drain<'a> {
     model: &'a Model,
+    corrected: bool,
 }
 
 impl MarchSystem<1> for Drain<'_> {
-    type State = QuasiSteady;
+    type State = CorrectedState;
     type Error = SieveError;
 
     fn rate(
         &mut self,
         _t: f64,
         m: &[f64; 1],
-        warm: Option<&QuasiSteady>,
-    ) -> Result<([f64; 1], QuasiSteady), SieveError> {
+        warm: Option<&CorrectedState>,
+    ) -> Result<([f64; 1], CorrectedState), SieveError> {
         if let Some(report) = &self.model.progress {
             (report.0)(m[0]);
         }
         let at = self.model.with_holdup(m[0])?;
         let state = match warm {
-            Some(w) => at.solve_near(w.w_top).or_else(|_| at.unique_state())?,
+            Some((w, ..)) => at.solve_near(w.w_top).or_else(|_| at.unique_state())?,
             None => at.unique_state()?,
         };
-        Ok(([-state.m_dot], state))
+        if !self.corrected {
+            let m_dot = state.m_dot;
+            return Ok(([-m_dot], (state, None, m_dot)));
+        }
+        let c = at.first_order(&state, FIRST_ORDER_TOLERANCE, FIRST_ORDER_ITERATIONS)?;
+        let point = PointCorrection {
+            m_dot_zeroth: state.m_dot,
+            correction: c.correction,
+            height: c.depth,
+        };
+        Ok(([-c.m_dot], (state, Some(point), c.m_dot)))
     }
 }
 
@@ -189,6 +223,10 @@ impl Model {
     /// The draining history from the scene's hold-up down to `m_end` (< `flow.m_t`), with the
     /// times t* at which it reaches each of `t_star_at` (hold-ups in (m_end, flow.m_t)),
     /// integrated by `solve::march` with `cfg` (its rtol, atol control the hold-up m_t(t)).
+    /// The scene's `solver.order` chooses the rates: zeroth order (§6.3), or each state's
+    /// first-order corrected rate (§6.4, [`Model::first_order`] at [`FIRST_ORDER_TOLERANCE`]);
+    /// where a correction fails on the way, the history stops there with the reason
+    /// ([`HistoryStop::Ceased`]).
     ///
     /// # Errors
     /// [`SieveError::OutOfRange`] for `m_end` not below the hold-up (or below 1e-3) or a
@@ -200,8 +238,18 @@ impl Model {
         cfg: &MarchConfig,
     ) -> Result<DrainHistory, SieveError> {
         in_pool(|| {
-            let mut system = Drain { model: self };
-            self.run_history(&mut system, m_end, t_star_at, cfg, |s: &QuasiSteady| (s, None))
+            let corrected = self.scene.solver.order == Order::First;
+            let mut system = Drain {
+                model: self,
+                corrected,
+            };
+            self.run_history(
+                &mut system,
+                m_end,
+                t_star_at,
+                cfg,
+                |(s, c, m_dot): &CorrectedState| (s, None, *c, *m_dot),
+            )
         })
     }
 
@@ -211,7 +259,8 @@ impl Model {
     /// records the α used.
     ///
     /// # Errors
-    /// As [`Self::drain`]; [`SieveError::KeyChoice`] for a harmonic vibration.
+    /// As [`Self::drain`]; [`SieveError::KeyChoice`] for a harmonic vibration, or with
+    /// `solver.order = "first"` (α_opt maximizes the zeroth-order rate).
     pub fn drain_optimal(
         &self,
         m_end: f64,
@@ -220,6 +269,12 @@ impl Model {
         range: (f64, f64),
         opt: &MinimizeConfig,
     ) -> Result<DrainHistory, SieveError> {
+        if self.scene.solver.order == Order::First {
+            return Err(SieveError::KeyChoice {
+                keys: "history.alpha = \"optimal\", solver.order = \"first\"",
+                reason: "alpha_opt maximizes the zeroth-order flow rate: a history following it is zeroth order (set solver.order = \"zeroth\")",
+            });
+        }
         in_pool(|| {
             let mut system = OptimalDrain {
                 model: self,
@@ -231,7 +286,7 @@ impl Model {
                 m_end,
                 t_star_at,
                 cfg,
-                |(s, a): &(QuasiSteady, f64)| (s, Some(*a)),
+                |(s, a): &(QuasiSteady, f64)| (s, Some(*a), None, s.m_dot),
             )
         })
     }
@@ -244,7 +299,7 @@ impl Model {
         m_end: f64,
         t_star_at: &[f64],
         cfg: &MarchConfig,
-        view: impl Fn(&Q::State) -> (&QuasiSteady, Option<f64>),
+        view: impl Fn(&Q::State) -> (&QuasiSteady, Option<f64>, Option<PointCorrection>, f64),
     ) -> Result<DrainHistory, SieveError>
     where
         Q: MarchSystem<1, Error = SieveError>,
@@ -306,16 +361,17 @@ impl Model {
             .map(|(i, &ms)| (ms, h.events.iter().find(|e| e.index == i + 1).map(|e| e.t)))
             .collect();
         let point = |t: f64, m: f64, state: &Q::State| {
-            let (q, alpha) = view(state);
+            let (q, alpha, first_order, m_dot) = view(state);
             HistoryPoint {
                 t,
                 m_t: m,
-                m_dot: q.m_dot,
+                m_dot,
                 w_top: q.w_top,
                 nu_base: q.base.nu,
                 w_base: q.base.w,
                 depth: q.base.depth,
                 alpha,
+                first_order,
             }
         };
         let t_end = h.events.iter().find(|e| e.index == 0).map(|e| e.t);
@@ -343,6 +399,7 @@ impl Model {
             solves: h.info.evaluations,
             steps: (h.info.steps, h.info.rejected),
             config: h.info.config,
+            order: self.scene.solver.order,
         })
     }
 }

@@ -50,6 +50,12 @@ struct FirstOrder<'a> {
 
 const SQRT_PI: f64 = 1.772_453_850_905_516;
 
+/// The default energy-condition tolerance of the first-order correction (relative to |Q₀(0)|),
+/// as `granbc` and corrected histories use it.
+pub const FIRST_ORDER_TOLERANCE: f64 = 1e-10;
+/// The default bound on the secant iterations of the first-order correction.
+pub const FIRST_ORDER_ITERATIONS: usize = 50;
+
 /// How far above β (in scale heights w_top² of the free surface's atmosphere) the corrected
 /// surface L is searched: P₀ + P₁ reaches P_top within it unless P₁(β)/P_top > e^60.
 const ATMOSPHERE_HEIGHTS: f64 = 60.0;

@@ -46,7 +46,7 @@ pub mod quasi;
 pub mod scene;
 pub mod velocity;
 
-pub use drain::{DrainHistory, HistoryPoint, HistoryStop};
+pub use drain::{DrainHistory, HistoryPoint, HistoryStop, PointCorrection};
 pub use error::SieveError;
 pub use first::{Corrected, CorrectedVelocity};
 pub use flux::{Effusion, FluxLaw};

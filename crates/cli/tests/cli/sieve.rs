@@ -165,7 +165,12 @@ fn the_json_of_a_history_has_points_columns_t_star_and_stop() {
             assert!(p[k].as_f64().unwrap().is_finite(), "{k}");
         }
         assert!(p.get("alpha").is_none(), "the scene's alpha: no per-point alpha");
+        assert!(
+            p.get("correction").is_none(),
+            "zeroth order: no per-point correction"
+        );
     }
+    assert_eq!(v["order"], "zeroth");
     assert_eq!((t[0], m[0]), (0.0, 20.0));
     assert!(t.windows(2).all(|w| w[1] > w[0]));
     assert!(m.windows(2).all(|w| w[1] < w[0]));
@@ -880,4 +885,58 @@ fn a_first_order_run_says_which_order_it_used_and_how_large_the_correction_is() 
     let bad = format!("{}\n[solver]\norder = \"second\"\n", text("fig6_01_profiles"));
     let e = parse_scene::<Sieve>(&bad).unwrap_err();
     assert!(e.to_string().contains("order"), "{e}");
+}
+
+#[test]
+fn a_corrected_history_says_so_and_carries_each_correction() {
+    // solver.order = "first" on a history: the corrected rates, per point the zeroth-order
+    // rate, the correction and L, in the JSON, the CSV and the summary.
+    let t = text("fig6_04_history_delta")
+        .replace("delta = 1.1", "delta = 1.2")
+        .replace("m_t = 20.0", "m_t = 8.0")
+        .replace("m_end = 2.0", "m_end = 4.0")
+        .replace("t_star = [16.0, 12.0, 8.0, 4.0]", "t_star = [6.0]")
+        + "\n[solver]\norder = \"first\"\n";
+    let d = doc(&t);
+    let report = run_scene(&d.scene).unwrap();
+    let json = granbc_cli::report::to_json(&report).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(v["order"], "first");
+    let lib = Model::new(&d.scene)
+        .unwrap()
+        .drain(4.0, &[6.0], &d.scene.march_config())
+        .unwrap();
+    let points = v["points"].as_array().unwrap();
+    assert_eq!(points.len(), lib.points.len());
+    for (p, q) in points.iter().zip(&lib.points) {
+        let c = q.first_order.unwrap();
+        // serde_json's float parsing may differ from the value in the last bit.
+        let same = |k: &str, x: f64| (p[k].as_f64().unwrap() / x - 1.0).abs() < 1e-15;
+        assert!(
+            same("m_dot", q.m_dot) && same("m_dot_zeroth", c.m_dot_zeroth),
+            "{p}"
+        );
+        assert!(
+            same("correction", c.correction) && same("corrected_height", c.height),
+            "{p}"
+        );
+        assert!(c.correction > 0.0);
+    }
+    let RunReport::History(h) = &report else {
+        panic!("a history")
+    };
+    let csv = h.history_csv();
+    assert!(
+        csv.lines()
+            .next()
+            .unwrap()
+            .ends_with(",m_dot_zeroth,correction,corrected_height"),
+        "{csv}"
+    );
+    let summary = report.summary();
+    assert!(summary.contains("first-order corrected rates"), "{summary}");
+    assert!(
+        summary.contains("first-order correction of m_dot: +"),
+        "{summary}"
+    );
 }

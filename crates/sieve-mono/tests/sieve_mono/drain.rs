@@ -176,3 +176,80 @@ fn a_history_reports_its_progress_in_hold_up() {
     assert_eq!(*seen.last().unwrap(), 2.0);
     assert!(seen.iter().all(|&m| m <= 20.0 && m > 0.0));
 }
+
+#[test]
+fn a_corrected_history_drains_on_the_first_order_rates() {
+    // solver.order = "first": every rate is the corrected one (§6.4), whose correction is
+    // positive (Figs 6.1, 6.2), so the corrected bed drains faster; t* is the integral of dm over
+    // the corrected rate, and each point records its correction.
+    let delta = 1.2;
+    let mut corrected = scene(delta, 1.0, 8.0);
+    corrected.solver.order = sieve_mono::scene::Order::First;
+    let cfg = MarchConfig::preset(Preset::Default);
+    let model = Model::new(&corrected).unwrap();
+    let h = model.drain(4.0, &[6.0], &cfg).unwrap();
+    let z = Model::new(&scene(delta, 1.0, 8.0))
+        .unwrap()
+        .drain(4.0, &[6.0], &cfg)
+        .unwrap();
+    assert_eq!(h.stop, HistoryStop::Reached);
+    assert_eq!(h.order, sieve_mono::scene::Order::First);
+    assert_eq!(z.order, sieve_mono::scene::Order::Zeroth);
+    assert!(z.points.iter().all(|p| p.first_order.is_none()));
+    for p in &h.points {
+        let c = p.first_order.expect("a corrected point");
+        assert!(
+            (p.m_dot / c.m_dot_zeroth - 1.0 - c.correction).abs() < 1e-12,
+            "{p:?}"
+        );
+        assert!(c.correction > 0.005 && c.correction < 0.03, "{p:?}");
+        assert!(c.height < p.depth, "{p:?}");
+    }
+    // Against a 16-point Gauss-Legendre quadrature of dm over the corrected rate.
+    let (x, w) = gauss16();
+    let (c, r) = (6.0, 2.0);
+    let mut reference = 0.0;
+    for (xi, wi) in x.iter().zip(w) {
+        for m in [c - r * xi, c + r * xi] {
+            let at = model.with_holdup(m).unwrap();
+            let s = at.unique_state().unwrap();
+            reference += wi / at.first_order(&s, 1e-10, 50).unwrap().m_dot;
+        }
+    }
+    reference *= r;
+    let t = h.t_star.last().unwrap().1.unwrap();
+    let t0 = z.t_star.last().unwrap().1.unwrap();
+    eprintln!("corrected t*(8 -> 4) = {t}, quadrature {reference}, zeroth order {t0}");
+    assert!((t / reference - 1.0).abs() < 1e-5, "{t} vs {reference}");
+    // Faster by about the mean correction.
+    let mean = h
+        .points
+        .iter()
+        .map(|p| p.first_order.unwrap().correction)
+        .sum::<f64>()
+        / h.points.len() as f64;
+    assert!(
+        t < t0 && ((t0 / t - 1.0) / mean - 1.0).abs() < 0.1,
+        "{t} vs {t0}, mean correction {mean}"
+    );
+}
+
+#[test]
+fn an_optimal_history_refuses_first_order_rates_by_name() {
+    let mut s = scene(1.1, 1.0, 8.0);
+    s.solver.order = sieve_mono::scene::Order::First;
+    let e = Model::new(&s)
+        .unwrap()
+        .drain_optimal(
+            4.0,
+            &[],
+            &MarchConfig::preset(Preset::Fast),
+            sieve_mono::optimum::ALPHA_RANGE,
+            &solve::minimize::MinimizeConfig::preset(Preset::Fast),
+        )
+        .unwrap_err();
+    assert!(
+        matches!(e, SieveError::KeyChoice { keys, .. } if keys.contains("solver.order")),
+        "{e}"
+    );
+}
