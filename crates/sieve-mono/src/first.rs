@@ -21,6 +21,7 @@
 
 use boundary::sieve::first_order::{Perturbation, ZerothOrder};
 use kinetic::Coefficients;
+use solve::SolveError;
 use solve::ode::{Method, OdeConfig, OdeSystem, Trajectory, integrate, integrate_to_end};
 
 use crate::SieveError;
@@ -55,6 +56,31 @@ const SQRT_PI: f64 = 1.772_453_850_905_516;
 pub const FIRST_ORDER_TOLERANCE: f64 = 1e-10;
 /// The default bound on the secant iterations of the first-order correction.
 pub const FIRST_ORDER_ITERATIONS: usize = 50;
+
+/// The typed failure of a first-order integration in Y that stopped at x. Above β the
+/// atmosphere is as thin as w_top²: a trial that reaches it without P₀ + P₁ falling to P_top is
+/// one whose corrected pressure does not vanish. Below β a step too small for Y is the top
+/// layer of a deep bed, whose scales (w_top² ≈ 1e-19 at m_t = 40) lie below the resolution of
+/// Y near β (~1e-14 β).
+fn first_order_failure(e: SolveError<SieveError>, beta: f64) -> SieveError {
+    match e {
+        SolveError::StepSizeTooSmall { x, .. }
+        | SolveError::MaxSteps { x, .. }
+        | SolveError::NonFinite { x }
+            if x > beta =>
+        {
+            SieveError::FirstOrder {
+                reason: "the corrected pressure P0 + P1 does not vanish below the free surface",
+                value: x,
+            }
+        }
+        SolveError::StepSizeTooSmall { x, .. } => SieveError::FirstOrder {
+            reason: "the integration in Y cannot resolve the bed's top layer (thinner than the resolution of Y near the free surface: a bed this deep is corrected only to zeroth order)",
+            value: x,
+        },
+        other => SieveError::from(other),
+    }
+}
 
 /// How far above β (in scale heights w_top² of the free surface's atmosphere) the corrected
 /// surface L is searched: P₀ + P₁ reaches P_top within it unless P₁(β)/P_top > e^60.
@@ -280,7 +306,8 @@ impl Model {
                 Ok(f) => f.pressure + s[0] - p_top,
                 Err(_) => f64::NAN,
             };
-            let traj = integrate(&problem, 0.0, y0, top, &ode, Some(&event)).map_err(SieveError::from)?;
+            let traj = integrate(&problem, 0.0, y0, top, &ode, Some(&event))
+                .map_err(|e| first_order_failure(e, state.base.depth))?;
             let Some((l, s)) = traj.event else {
                 return Err(SieveError::FirstOrder {
                     reason: "the corrected pressure P0 + P1 does not vanish below the free surface",
@@ -346,7 +373,7 @@ impl Model {
                         &ode,
                         None,
                     )
-                    .map_err(SieveError::from)?;
+                    .map_err(|e| first_order_failure(e, state.base.depth))?;
                     let s = end.ys.last().copied().unwrap_or([f64::NAN; 3]);
                     let fb = problem.fields(state.base.depth)?;
                     let q0_b = -2.0 * fb.co.conductivity(fb.t)? * fb.t * fb.big_h;

@@ -186,3 +186,15 @@ fn the_zeroth_order_continues_above_its_surface_as_its_atmosphere() {
     }
     assert!(s.state_at_height(-1.0, nu_m).is_none());
 }
+
+#[test]
+fn a_bed_too_deep_for_the_first_order_integration_fails_with_a_typed_reason() {
+    // m_t = 40: the top layer (w_top^2 ~ 1e-19) is thinner than the resolution of Y near beta;
+    // the correction fails by name, not as a bare step-size error.
+    let model = Model::new(&scene(1.2, 1.0, 40.0)).unwrap();
+    let s = model.unique_state().unwrap();
+    match model.first_order(&s, 1e-10, 50) {
+        Err(SieveError::FirstOrder { reason, .. }) => assert!(reason.contains("resolve"), "{reason}"),
+        other => panic!("{other:?}"),
+    }
+}
