@@ -3,7 +3,6 @@
 
 use rayon::prelude::*;
 use serde::Serialize;
-use solve::ode::{Method, OdeConfig};
 use solve::pool::in_pool;
 use solve::root::find_root;
 use solve::shooting::{self, Fidelity, Found, NearFailure, Rejected, Rejection, Shooting};
@@ -260,21 +259,7 @@ impl Shooting for HoldupShooting<'_> {
         match fidelity {
             Fidelity::Scan => m.core_residual(w, self.m_t, &m.record.scan_ode, &m.scan_boundary, self.meter),
             Fidelity::Intermediate(rtol) => {
-                let ode = match m.record.ode.method {
-                    Method::DormandPrince {
-                        initial_step,
-                        max_steps,
-                        ..
-                    } => OdeConfig {
-                        method: Method::DormandPrince {
-                            rtol,
-                            atol: rtol,
-                            initial_step,
-                            max_steps,
-                        },
-                    },
-                    Method::Rk4 { .. } => m.record.ode,
-                };
+                let ode = m.record.ode.with_rtol(rtol);
                 m.core_residual(w, self.m_t, &ode, &m.scan_boundary, self.meter)
             }
             Fidelity::Full => m.core_residual(w, self.m_t, &m.record.ode, &m.boundary, self.meter),

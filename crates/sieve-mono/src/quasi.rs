@@ -3,7 +3,7 @@
 //! flow rate ṁ₁ (6.34) and profiles.
 
 use rayon::prelude::*;
-use solve::ode::{Method, OdeConfig};
+use solve::ode::OdeConfig;
 use solve::pool::in_pool;
 use solve::shooting::{self, Fidelity, Found, Rejected, Shooting};
 
@@ -137,21 +137,7 @@ impl SieveShooting<'_> {
         match fidelity {
             Fidelity::Scan => r.scan_ode,
             Fidelity::Full => r.ode,
-            Fidelity::Intermediate(rtol) => match r.ode.method {
-                Method::DormandPrince {
-                    initial_step,
-                    max_steps,
-                    ..
-                } => OdeConfig {
-                    method: Method::DormandPrince {
-                        rtol,
-                        atol: rtol,
-                        initial_step,
-                        max_steps,
-                    },
-                },
-                Method::Rk4 { .. } => r.ode,
-            },
+            Fidelity::Intermediate(rtol) => r.ode.with_rtol(rtol),
         }
     }
 }

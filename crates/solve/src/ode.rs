@@ -83,6 +83,27 @@ pub struct OdeConfig {
 }
 
 impl OdeConfig {
+    /// The same settings at relative and absolute tolerance `rtol` (the intermediate fidelity
+    /// of a shooting ladder); a fixed-step RK4 has no tolerance and is returned unchanged.
+    #[must_use]
+    pub fn with_rtol(self, rtol: f64) -> Self {
+        match self.method {
+            Method::DormandPrince {
+                initial_step,
+                max_steps,
+                ..
+            } => OdeConfig {
+                method: Method::DormandPrince {
+                    rtol,
+                    atol: rtol,
+                    initial_step,
+                    max_steps,
+                },
+            },
+            Method::Rk4 { .. } => self,
+        }
+    }
+
     /// Dormand–Prince with (rtol, atol) = (1e-6, 1e-9) / (1e-9, 1e-12) / (1e-12, 1e-14) and
     /// at most 100 000 steps.
     pub fn preset(p: Preset) -> Self {

@@ -454,3 +454,25 @@ fn a_monotone_component_is_inverted_on_the_dense_output() {
         assert!(tr.where_component(0, f64::NAN).is_none());
     }
 }
+
+#[test]
+fn with_rtol_changes_only_the_tolerances() {
+    let cfg = OdeConfig {
+        method: Method::DormandPrince {
+            rtol: 1e-9,
+            atol: 1e-12,
+            initial_step: Some(0.1),
+            max_steps: 123,
+        },
+    };
+    assert_eq!(
+        cfg.with_rtol(1e-5).method,
+        Method::DormandPrince {
+            rtol: 1e-5,
+            atol: 1e-5,
+            initial_step: Some(0.1),
+            max_steps: 123,
+        }
+    );
+    assert_eq!(rk4(0.01).with_rtol(1e-5), rk4(0.01));
+}
