@@ -284,9 +284,7 @@ impl<'a, P: Shooting> Resolver<'a, P> {
             .filter(|w| w[0].r.is_some() != w[1].r.is_some())
             .map(|w| (w[0], w[1]))
             .collect();
-        for (p, q) in edges {
-            self.bisect_edge(p, q);
-        }
+        self.bisect_edges(edges);
         let regimes: Vec<(Pt, Pt)> = self
             .pts
             .windows(2)
@@ -338,28 +336,58 @@ impl<'a, P: Shooting> Resolver<'a, P> {
     /// `edge_evaluations` bisections of the edge between consecutive samples p and q (one
     /// evaluable), at the evaluable one's fidelity; the samples are inserted.
     fn bisect_edge(&mut self, p: Pt, q: Pt) {
-        let n = self.cfg.edge_evaluations;
-        let (mut good, mut bad) = if p.r.is_some() { (p, q) } else { (q, p) };
-        let fidelity = if good.full { Fidelity::Full } else { Fidelity::Scan };
-        let mut new = Vec::with_capacity(n);
-        for _ in 0..n {
-            let x = self.middle(good.x, bad.x);
-            if x == good.x || x == bad.x {
+        self.bisect_edges(vec![(p, q)]);
+    }
+
+    /// `edge_evaluations` bisections of each edge (p, q) (one of them evaluable), at the
+    /// evaluable sample's fidelity; a round's midpoints of all edges are evaluated together
+    /// ([`Shooting::values`], on the application's cores), so that the edges of a scan cost
+    /// one edge's rounds. Each edge's points are those of its own bisection; the samples are
+    /// inserted.
+    fn bisect_edges(&mut self, edges: Vec<(Pt, Pt)>) {
+        // (good, bad) per edge.
+        let mut live: Vec<(Pt, Pt)> = edges
+            .into_iter()
+            .map(|(p, q)| if p.r.is_some() { (p, q) } else { (q, p) })
+            .collect();
+        let mut new = Vec::new();
+        for _ in 0..self.cfg.edge_evaluations {
+            let round: Vec<(usize, f64)> = live
+                .iter()
+                .enumerate()
+                .map(|(i, (g, b))| (i, self.middle(g.x, b.x)))
+                .filter(|&(i, x)| x != live[i].0.x && x != live[i].1.x)
+                .collect();
+            if round.is_empty() {
                 break;
             }
-            let r = self.problem.value(x, fidelity);
-            let pt = Pt {
-                x,
-                r: r.as_ref().ok().copied().filter(|v| v.is_finite()),
-                full: good.full,
-                kind: r.as_ref().err().map_or(0, kind_of),
-            };
-            if pt.r.is_some() {
-                good = pt;
-            } else {
-                bad = pt;
+            for full in [false, true] {
+                let batch: Vec<(usize, f64)> = round
+                    .iter()
+                    .copied()
+                    .filter(|&(i, _)| live[i].0.full == full)
+                    .collect();
+                if batch.is_empty() {
+                    continue;
+                }
+                let xs: Vec<f64> = batch.iter().map(|&(_, x)| x).collect();
+                let fidelity = if full { Fidelity::Full } else { Fidelity::Scan };
+                let values = self.problem.values(&xs, fidelity);
+                for ((i, x), r) in batch.into_iter().zip(values) {
+                    let pt = Pt {
+                        x,
+                        r: r.as_ref().ok().copied().filter(|v| v.is_finite()),
+                        full,
+                        kind: r.as_ref().err().map_or(0, kind_of),
+                    };
+                    if pt.r.is_some() {
+                        live[i].0 = pt;
+                    } else {
+                        live[i].1 = pt;
+                    }
+                    new.push((x, r, full));
+                }
             }
-            new.push((x, r, pt.full));
         }
         self.evaluations += new.len();
         self.insert(new);
