@@ -95,6 +95,12 @@ impl Settings {
                 None,
                 max_steps,
             ),
+            Method::Dop853 {
+                rtol,
+                atol,
+                initial_step,
+                max_steps,
+            } => ("dop853", Some(rtol), Some(atol), initial_step, None, max_steps),
             Method::Rk4 { step, max_steps } => {
                 (MethodName::Rk4.as_str(), None, None, None, Some(step), max_steps)
             }

@@ -79,7 +79,11 @@ impl MarchRecord {
 pub struct Settings {
     /// Accuracy preset (`fast`, `default`, `accurate`).
     pub preset: &'static str,
-    /// ODE relative tolerance of the refined shots (Dormand–Prince).
+    /// The integrator of the refined shots (`dop853`).
+    pub method: &'static str,
+    /// The integrator of the scan shots (`dormand_prince`).
+    pub scan_method: &'static str,
+    /// ODE relative tolerance of the refined shots.
     pub rtol: f64,
     /// ODE absolute tolerance of the refined shots.
     pub atol: f64,
@@ -109,10 +113,25 @@ pub struct Settings {
     pub march: MarchRecord,
 }
 
+/// The name of an integrator in the settings JSON.
+fn method_name(c: &solve::ode::OdeConfig) -> &'static str {
+    match c.method {
+        Method::DormandPrince { .. } => "dormand_prince",
+        Method::Dop853 { .. } => "dop853",
+        Method::Rk4 { .. } => "rk4",
+    }
+}
+
 /// The ODE tolerances of a Dormand–Prince configuration (0 for RK4, which the sieve does not use).
 fn tolerances(c: &solve::ode::OdeConfig) -> (f64, f64, usize) {
     match c.method {
         Method::DormandPrince {
+            rtol,
+            atol,
+            max_steps,
+            ..
+        }
+        | Method::Dop853 {
             rtol,
             atol,
             max_steps,
@@ -133,6 +152,8 @@ impl Settings {
                 sieve_mono::scene::PresetName::Default => "default",
                 sieve_mono::scene::PresetName::Accurate => "accurate",
             },
+            method: method_name(&r.ode),
+            scan_method: method_name(&r.scan_ode),
             rtol,
             atol,
             scan_rtol,
@@ -153,7 +174,7 @@ impl Settings {
     /// One-line description.
     pub fn line(&self) -> String {
         format!(
-            "preset {}; Dormand-Prince 5(4), rtol = {:e}, atol = {:e} (scan {:e}); w_top scanned in [{:e}, {:e}] on {} log-spaced points; root x_tol = {:e}; hydrostatics and energy balance to {:e}, P(beta)/m_t to {:e}",
+            "preset {}; Dormand-Prince 8(5,3), rtol = {:e}, atol = {:e} (scan: Dormand-Prince 5(4) at {:e}); w_top scanned in [{:e}, {:e}] on {} log-spaced points; root x_tol = {:e}; hydrostatics and energy balance to {:e}, P(beta)/m_t to {:e}",
             self.preset,
             self.rtol,
             self.atol,

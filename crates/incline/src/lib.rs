@@ -125,6 +125,12 @@ impl Model {
                 max_steps,
                 ..
             } => format!("Dormand-Prince 5(4), rtol = {rtol:e}, atol = {atol:e}, max_steps = {max_steps}"),
+            Method::Dop853 {
+                rtol,
+                atol,
+                max_steps,
+                ..
+            } => format!("Dormand-Prince 8(5,3), rtol = {rtol:e}, atol = {atol:e}, max_steps = {max_steps}"),
             Method::Rk4 { step, max_steps } => format!("RK4, step = {step}, max_steps = {max_steps}"),
         };
         let _ = writeln!(out, "solver: preset {:?}; {method}", r.preset);

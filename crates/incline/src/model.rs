@@ -388,6 +388,19 @@ impl Model {
                     max_steps,
                 },
             },
+            Method::Dop853 {
+                rtol,
+                atol,
+                initial_step,
+                max_steps,
+            } => OdeConfig {
+                method: Method::Dop853 {
+                    rtol: rtol.max(stage.rtol),
+                    atol: atol.max(stage.rtol),
+                    initial_step,
+                    max_steps,
+                },
+            },
             // RK4 (the dissertation's method) scans with its own step.
             Method::Rk4 { .. } => ode,
         };

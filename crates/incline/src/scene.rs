@@ -380,7 +380,9 @@ impl OdeSettings {
     pub fn config(&self, preset: PresetName) -> Result<OdeConfig, InclineError> {
         let mut ode = OdeConfig::preset(preset.solve());
         let base_steps = match ode.method {
-            Method::DormandPrince { max_steps, .. } | Method::Rk4 { max_steps, .. } => max_steps,
+            Method::DormandPrince { max_steps, .. }
+            | Method::Dop853 { max_steps, .. }
+            | Method::Rk4 { max_steps, .. } => max_steps,
         };
         let max_steps = self.max_steps.unwrap_or(base_steps);
         ode.method = match (self.method, ode.method) {

@@ -276,7 +276,7 @@ impl Model {
             lambda: state.base.lambda,
         };
         let rtol = match self.record.ode.method {
-            Method::DormandPrince { rtol, .. } => rtol,
+            Method::DormandPrince { rtol, .. } | Method::Dop853 { rtol, .. } => rtol,
             Method::Rk4 { .. } => 1e-9,
         };
         let ode = OdeConfig {

@@ -301,7 +301,17 @@ impl Model {
                 max_steps: 100_000,
             },
         };
-        let ode = dp(rtol);
+        // The full shots (and the ladder's intermediate ones) by DOP853, the scan's by DOPRI5:
+        // at rtol 1e-9 the higher order takes about 30 % fewer right-hand sides on this column,
+        // at the scan's 1e-4 about 20 % more (docs/performance.md).
+        let ode = OdeConfig {
+            method: Method::Dop853 {
+                rtol,
+                atol: rtol,
+                initial_step: None,
+                max_steps: 100_000,
+            },
+        };
         let scan_rtol = SCAN_RTOL.max(rtol);
         let scan_ode = dp(scan_rtol);
         let mut scan = ScanConfig::preset(preset.solve());

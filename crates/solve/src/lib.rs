@@ -4,8 +4,8 @@
 //! This crate knows ODEs, residuals and tolerances, never the physics: the applications
 //! (e.g. the shooting method of §4.3) build their right-hand sides and residuals on top.
 //!
-//! - [`ode`]: adaptive Dormand–Prince 5(4) with Hairer's dense output, or the classical
-//!   fixed-step RK4 that §4.3 uses; an optional event stops the integration where a function
+//! - [`ode`]: adaptive Dormand–Prince 5(4) or 8(5,3) (DOP853) with Hairer's dense outputs, or
+//!   the classical fixed-step RK4 that §4.3 uses; an optional event stops the integration where a function
 //!   of the state crosses zero, located on the continuous solution (not the nearest step).
 //! - [`root`]: Brent's bracketed root finder with bounded iterations, and a bracket scan that
 //!   finds every sign change in a range.
@@ -66,6 +66,7 @@
 //!    Nonlinear Equations*, SIAM 1996, ch. 6 and 8 (backtracking line search, Broyden's update).
 
 pub mod continuation;
+mod dop853;
 pub mod error;
 pub mod march;
 pub mod minimize;

@@ -1,7 +1,8 @@
-//! ODE integration: adaptive Dormand–Prince 5(4) with dense output, or fixed-step RK4 (§4.3),
-//! with an optional event located on the continuous solution.
+//! ODE integration: adaptive Dormand–Prince 5(4) or 8(5,3) (DOP853) with dense output, or
+//! fixed-step RK4 (§4.3), with an optional event located on the continuous solution.
 
 use crate::Preset;
+use crate::dop853;
 use crate::error::{SolveError, check};
 use crate::root::{RootConfig, brent};
 use std::convert::Infallible;
@@ -65,6 +66,23 @@ pub enum Method {
         /// Bound on attempted steps (accepted + rejected), ≥ 1.
         max_steps: usize,
     },
+    /// Adaptive Dormand–Prince 8(5,3) (Hairer's DOP853 \[1, §II.10\]): 12 stages, FSAL, the
+    /// 8th-order solution propagated, Hairer's error estimate combining the embedded 5th- and
+    /// 3rd-order ones, and the 7th-order dense output (three more stages, on the steps whose
+    /// continuous extension is kept or locates an event). The norm, weights, scales and
+    /// settings are those of [`Method::DormandPrince`]. Fewer right-hand sides than DOPRI5 at
+    /// tight tolerances (about 30 % fewer on the sieve's column at rtol 1e-9), more at loose
+    /// ones.
+    Dop853 {
+        /// Relative tolerance, in [0, 1].
+        rtol: f64,
+        /// Absolute tolerance, finite and ≥ 0; `rtol + atol > 0`.
+        atol: f64,
+        /// First step size (magnitude; finite, > 0), or `None` for Hairer's estimate.
+        initial_step: Option<f64>,
+        /// Bound on attempted steps (accepted + rejected), ≥ 1.
+        max_steps: usize,
+    },
     /// Classical fixed-step fourth-order Runge–Kutta, the method of §4.3. The last step is
     /// shortened to end exactly at `x_end`.
     Rk4 {
@@ -100,6 +118,18 @@ impl OdeConfig {
                     max_steps,
                 },
             },
+            Method::Dop853 {
+                initial_step,
+                max_steps,
+                ..
+            } => OdeConfig {
+                method: Method::Dop853 {
+                    rtol,
+                    atol: rtol,
+                    initial_step,
+                    max_steps,
+                },
+            },
             Method::Rk4 { .. } => self,
         }
     }
@@ -126,6 +156,12 @@ impl OdeConfig {
     pub fn validate(&self) -> Result<(), SolveError<Infallible>> {
         match self.method {
             Method::DormandPrince {
+                rtol,
+                atol,
+                initial_step,
+                max_steps,
+            }
+            | Method::Dop853 {
                 rtol,
                 atol,
                 initial_step,
@@ -194,6 +230,152 @@ enum Segment<const N: usize> {
     /// Cubic Hermite data: the step (to the event point, if cut short) and the derivatives
     /// at both ends.
     Hermite { h: f64, f0: [f64; N], f1: [f64; N] },
+    /// DOP853's 7th-order dense-output coefficients (y = y₀ + the nested polynomial) and the
+    /// full step size.
+    Dop853 { h: f64, f: Box<[[f64; N]; 7]> },
+}
+
+impl<const N: usize> Segment<N> {
+    /// The step size the polynomial is scaled to.
+    fn h(&self) -> f64 {
+        match self {
+            Segment::Dopri { h, .. } | Segment::Hermite { h, .. } | Segment::Dop853 { h, .. } => *h,
+        }
+    }
+
+    /// The state at t = (x − x₀)/h, from the step's ends y0, y1.
+    fn eval(&self, y0: &[f64; N], y1: &[f64; N], t: f64) -> [f64; N] {
+        match self {
+            Segment::Dopri { r, .. } => dopri_dense(r, t),
+            // An event step cut to a subnormal length leaves nothing to interpolate.
+            Segment::Hermite { h, .. } if *h == 0.0 => *y0,
+            Segment::Hermite { h, f0, f1 } => hermite(y0, y1, f0, f1, *h, t),
+            Segment::Dop853 { f, .. } => std::array::from_fn(|j| y0[j] + dop853_poly(f, t, j).0),
+        }
+    }
+
+    /// d/dt of component j at t.
+    fn slope(&self, y0: &[f64; N], y1: &[f64; N], t: f64, j: usize) -> f64 {
+        match self {
+            Segment::Dopri { r, .. } => dopri_dense_slope(r, t, j),
+            Segment::Hermite { h, f0, f1 } => hermite_slope(y0, y1, f0, f1, *h, t, j),
+            Segment::Dop853 { f, .. } => dop853_poly(f, t, j).1,
+        }
+    }
+}
+
+/// DOP853's dense polynomial of component j at t and its slope:
+/// t(F₀ + (1−t)(F₁ + t(F₂ + (1−t)(F₃ + t(F₄ + (1−t)(F₅ + tF₆)))))).
+fn dop853_poly<const N: usize>(f: &[[f64; N]; 7], t: f64, j: usize) -> (f64, f64) {
+    let (mut v, mut dv) = (0.0, 0.0);
+    for (i, fi) in f.iter().rev().enumerate() {
+        v += fi[j];
+        // Multiplied alternately by t and by 1 − t, innermost first.
+        if i % 2 == 0 {
+            dv = dv * t + v;
+            v *= t;
+        } else {
+            dv = dv * (1.0 - t) - v;
+            v *= 1.0 - t;
+        }
+    }
+    (v, dv)
+}
+
+/// y + h·Σ_{i<n} c_i k_i.
+fn dop853_combination<const N: usize>(
+    y: &[f64; N],
+    h: f64,
+    c: &[f64],
+    k: &[[f64; N]; 16],
+    n: usize,
+) -> [f64; N] {
+    let mut out = *y;
+    for (ci, ki) in c.iter().zip(k).take(n) {
+        if *ci != 0.0 {
+            for j in 0..N {
+                out[j] += h * ci * ki[j];
+            }
+        }
+    }
+    out
+}
+
+/// Which embedded pair [`Ctx::dopri`] steps with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Pair {
+    Dp5,
+    Dp853,
+}
+
+impl Pair {
+    /// The order q + 1 of the step-size rule err^(−1/(q+1)) (and of Hairer's starting step).
+    fn order(self) -> f64 {
+        match self {
+            Pair::Dp5 => 5.0,
+            Pair::Dp853 => 8.0,
+        }
+    }
+}
+
+/// The stages a trial step keeps for its error estimate and continuous extension.
+enum Stages<const N: usize> {
+    /// DOPRI5: the error estimate h·Σe_i k_i, and k1, k3, …, k7.
+    Dp5 { est: [f64; N], k: [[f64; N]; 6] },
+    /// DOP853: its 13 stages (16 with the dense output's).
+    Dp853 { k: Box<[[f64; N]; 16]> },
+}
+
+/// One trial step: the new state, f there (the next step's first stage), and its stages.
+struct Trial<const N: usize> {
+    y: [f64; N],
+    k_new: [f64; N],
+    stages: Stages<N>,
+}
+
+type TrialResult<const N: usize, S> = Result<Option<Trial<N>>, SolveError<<S as OdeSystem<N>>::Error>>;
+
+impl<const N: usize> Trial<N> {
+    /// The scaled error norm of the step from y (≤ 1: accepted): the weighted RMS of DOPRI5's
+    /// estimate, or Hairer's combination of DOP853's 5th- and 3rd-order estimates.
+    fn error_norm(&self, h: f64, y: &[f64; N], rtol: f64, at: &[f64; N], wt: &[f64; N], wsum: f64) -> f64 {
+        if N == 0 {
+            return 0.0;
+        }
+        let sc = |j: usize| at[j] + rtol * y[j].abs().max(self.y[j].abs());
+        match &self.stages {
+            Stages::Dp5 { est, .. } => {
+                ((0..N).map(|j| wt[j] * (est[j] / sc(j)).powi(2)).sum::<f64>() / wsum).sqrt()
+            }
+            Stages::Dp853 { k } => {
+                let (mut e5, mut e3) = (0.0, 0.0);
+                for j in 0..N {
+                    let (mut a5, mut a3) = (0.0, 0.0);
+                    for i in 0..13 {
+                        a5 += dop853::E5[i] * k[i][j];
+                        a3 += dop853::E3[i] * k[i][j];
+                    }
+                    e5 += wt[j] * (a5 / sc(j)).powi(2);
+                    e3 += wt[j] * (a3 / sc(j)).powi(2);
+                }
+                if e5 == 0.0 && e3 == 0.0 {
+                    0.0
+                } else {
+                    h.abs() * e5 / ((e5 + 0.01 * e3) * wsum).sqrt()
+                }
+            }
+        }
+    }
+
+    /// The largest component of the step's error estimate (the trajectory's error record).
+    fn estimate_max(&self, h: f64) -> f64 {
+        match &self.stages {
+            Stages::Dp5 { est, .. } => est.iter().fold(0.0_f64, |m, e| m.max(e.abs())),
+            Stages::Dp853 { k } => (0..N)
+                .map(|j| (h * (0..13).map(|i| dop853::E5[i] * k[i][j]).sum::<f64>()).abs())
+                .fold(0.0_f64, f64::max),
+        }
+    }
 }
 
 /// The result of [`integrate`].
@@ -211,8 +393,8 @@ pub struct Trajectory<const N: usize> {
 }
 
 impl<const N: usize> Trajectory<N> {
-    /// State at any x in the integrated range (DOPRI5 dense output, 4th order; cubic Hermite
-    /// for RK4, 3rd order locally, matching RK4's 4th-order global error). `None` outside the
+    /// State at any x in the integrated range (DOPRI5 dense output, 4th order; DOP853's, 7th
+    /// order; cubic Hermite for RK4, 3rd order locally, matching RK4's 4th-order global error). `None` outside the
     /// range or for non-finite x; from [`integrate_to_end`], `None` except at the two stored
     /// points.
     pub fn at(&self, x: f64) -> Option<[f64; N]> {
@@ -237,12 +419,12 @@ impl<const N: usize> Trajectory<N> {
         if x == x0 {
             return Some(*y0);
         }
-        Some(match &self.segments[i] {
-            Segment::Dopri { h, r } => dopri_dense(r, (x - x0) / h),
-            // An event step cut to a subnormal length leaves nothing to interpolate.
-            Segment::Hermite { h, .. } if *h == 0.0 => *y0,
-            Segment::Hermite { h, f0, f1 } => hermite(y0, &self.ys[i + 1], f0, f1, *h, (x - x0) / h),
-        })
+        let seg = &self.segments[i];
+        let h = seg.h();
+        if h == 0.0 {
+            return Some(*y0);
+        }
+        Some(seg.eval(y0, &self.ys[i + 1], (x - x0) / h))
     }
 }
 
@@ -281,23 +463,13 @@ impl<const N: usize> Trajectory<N> {
         }
         let seg = &self.segments[i];
         let (x0, y0, y1) = (self.xs[i], &self.ys[i], &self.ys[i + 1]);
-        let h = match seg {
-            Segment::Dopri { h, .. } | Segment::Hermite { h, .. } => *h,
-        };
+        let h = seg.h();
         if h == 0.0 {
             return Some((x0, *y0));
         }
         // The step may end short of its polynomial's θ = 1 (an event).
         let t_end = (self.xs[i + 1] - x0) / h;
-        let eval = |t: f64| -> ([f64; N], f64) {
-            match seg {
-                Segment::Dopri { r, .. } => (dopri_dense(r, t), dopri_dense_slope(r, t, j)),
-                Segment::Hermite { f0, f1, .. } => (
-                    hermite(y0, y1, f0, f1, h, t),
-                    hermite_slope(y0, y1, f0, f1, h, t, j),
-                ),
-            }
-        };
+        let eval = |t: f64| -> ([f64; N], f64) { (seg.eval(y0, y1, t), seg.slope(y0, y1, t, j)) };
         let (g_lo, g_hi) = (y0[j] - value, y1[j] - value);
         if (g_lo > 0.0) == (g_hi > 0.0) {
             return None;
@@ -567,7 +739,31 @@ fn run<const N: usize, S: OdeSystem<N>>(
             atol,
             initial_step,
             max_steps,
-        } => ctx.dopri(x0, y0, x_end, rtol, atol, initial_step, max_steps, config.method),
+        } => ctx.dopri(
+            x0,
+            y0,
+            x_end,
+            (rtol, atol),
+            initial_step,
+            max_steps,
+            config.method,
+            Pair::Dp5,
+        ),
+        Method::Dop853 {
+            rtol,
+            atol,
+            initial_step,
+            max_steps,
+        } => ctx.dopri(
+            x0,
+            y0,
+            x_end,
+            (rtol, atol),
+            initial_step,
+            max_steps,
+            config.method,
+            Pair::Dp853,
+        ),
         Method::Rk4 { step, max_steps } => ctx.rk4(x0, y0, x_end, step, max_steps, config.method),
     }
 }
@@ -640,6 +836,7 @@ impl<const N: usize, S: OdeSystem<N>> Ctx<'_, N, S> {
         dir: f64,
         rtol: f64,
         atol: f64,
+        order: f64,
     ) -> Result<f64, SolveError<S::Error>> {
         let (wt, wsum) = weights(self.system);
         let rms = |v: &dyn Fn(usize) -> f64| -> f64 {
@@ -671,7 +868,7 @@ impl<const N: usize, S: OdeSystem<N>> Ctx<'_, N, S> {
         let h1 = if m <= 1e-15 {
             (h0 * 1e-3).max(1e-6)
         } else {
-            (0.01 / m).powf(0.2)
+            (0.01 / m).powf(1.0 / order)
         };
         Ok((100.0 * h0).min(h1).min(span))
     }
@@ -682,11 +879,11 @@ impl<const N: usize, S: OdeSystem<N>> Ctx<'_, N, S> {
         x0: f64,
         y0: [f64; N],
         x_end: f64,
-        rtol: f64,
-        atol: f64,
+        (rtol, atol): (f64, f64),
         initial_step: Option<f64>,
         max_steps: usize,
         method: Method,
+        pair: Pair,
     ) -> Result<Trajectory<N>, SolveError<S::Error>> {
         let mut tr = Trajectory {
             xs: vec![x0],
@@ -703,7 +900,7 @@ impl<const N: usize, S: OdeSystem<N>> Ctx<'_, N, S> {
         let mut k1 = self.f_req(x0, &y0)?;
         let mut h = match initial_step {
             Some(h) => h.min(span),
-            None => self.initial_step(x0, &y0, &k1, span, dir, rtol, atol)?,
+            None => self.initial_step(x0, &y0, &k1, span, dir, rtol, atol, pair.order())?,
         } * dir;
         let (mut x, mut y) = (x0, y0);
         let (wt, wsum) = weights(self.system);
@@ -727,35 +924,25 @@ impl<const N: usize, S: OdeSystem<N>> Ctx<'_, N, S> {
                 h = x_end - x;
                 last = true;
             }
-            let stages = self.dopri_stages(x, &y, &k1, h)?;
-            let Some((y5, k2, k3, k4, k5, k6, k7)) = stages else {
+            let trial = match pair {
+                Pair::Dp5 => self.dp5_trial(x, &y, &k1, h),
+                Pair::Dp853 => self.dp853_trial(x, &y, &k1, h),
+            }?;
+            let Some(trial) = trial else {
                 // A non-finite stage: retry shorter (the solution may be blowing up).
                 rejected += 1;
                 h *= FAC_MIN;
                 fac_max = 1.0;
                 continue;
             };
-            let _ = k2; // b2 = 0 in DOPRI5: k2 enters neither the solution nor the estimate.
-            let est = combine(h, [E1, E3, E4, E5, E6, E7], [&k1, &k3, &k4, &k5, &k6, &k7]);
-            let err = if N == 0 {
-                0.0
-            } else {
-                ((0..N)
-                    .map(|j| {
-                        let sc = at[j] + rtol * y[j].abs().max(y5[j].abs());
-                        wt[j] * (est[j] / sc).powi(2)
-                    })
-                    .sum::<f64>()
-                    / wsum)
-                    .sqrt()
-            };
+            let err = trial.error_norm(h, &y, rtol, &at, &wt, wsum);
             if !err.is_finite() {
                 rejected += 1;
                 h *= FAC_MIN;
                 fac_max = 1.0;
                 continue;
             }
-            let fac = step_factor(err, -0.2, fac_max);
+            let fac = step_factor(err, -1.0 / pair.order(), fac_max);
             if err > 1.0 {
                 rejected += 1;
                 h *= fac;
@@ -764,39 +951,25 @@ impl<const N: usize, S: OdeSystem<N>> Ctx<'_, N, S> {
             }
             steps += 1;
             self.stage_error = None;
-            err_sum += est.iter().fold(0.0_f64, |m, e| m.max(e.abs()));
-            let dense_output = || -> [[f64; N]; 5] {
-                let dense = combine(h, [D1, D3, D4, D5, D6, D7], [&k1, &k3, &k4, &k5, &k6, &k7]);
-                let ydiff: [f64; N] = std::array::from_fn(|j| y5[j] - y[j]);
-                let bspl: [f64; N] = std::array::from_fn(|j| h * k1[j] - ydiff[j]);
-                [
-                    y,
-                    ydiff,
-                    bspl,
-                    std::array::from_fn(|j| ydiff[j] - h * k7[j] - bspl[j]),
-                    dense,
-                ]
-            };
+            err_sum += trial.estimate_max(h);
+            let y_new = trial.y;
             let x_new = if last { x_end } else { x + h };
-            let g_new = self.g(x_new, &y5)?;
+            let g_new = self.g(x_new, &y_new)?;
             let crossing = matches!((g_prev, g_new), (Some(gp), Some(gn))
                 if gn == 0.0 || (gp != 0.0 && (gp > 0.0) != (gn > 0.0)));
             // The continuous extension is built only where it is kept or an event is located.
-            let r = if self.store || crossing {
-                dense_output()
+            let segment = if self.store || crossing {
+                Some(self.segment(x, h, &y, &k1, &trial)?)
             } else {
-                [[0.0; N]; 5]
+                None
             };
-            if self.store {
-                tr.segments.push(Segment::Dopri { h, r });
-            }
-            if let (true, Some(gp), Some(gn)) = (crossing, g_prev, g_new) {
+            if let (true, Some(gp), Some(gn), Some(seg)) = (crossing, g_prev, g_new, &segment) {
                 let (xe, ye) = if gn == 0.0 {
-                    (x_new, y5)
+                    (x_new, y_new)
                 } else {
                     let ev = self.event;
                     let gt = |t: f64| -> Result<f64, SolveError<S::Error>> {
-                        let yt = dopri_dense(&r, t);
+                        let yt = seg.eval(&y, &y_new, t);
                         let v = ev.map_or(0.0, |e| e(x + t * h, &yt));
                         if v.is_finite() {
                             Ok(v)
@@ -806,8 +979,11 @@ impl<const N: usize, S: OdeSystem<N>> Ctx<'_, N, S> {
                     };
                     let root = brent(gt, 0.0, gp, 1.0, gn, &EVENT_TOL)?;
                     let t = root.x;
-                    (if t == 1.0 { x_new } else { x + t * h }, dopri_dense(&r, t))
+                    (if t == 1.0 { x_new } else { x + t * h }, seg.eval(&y, &y_new, t))
                 };
+                if self.store {
+                    tr.segments.push(seg.clone());
+                }
                 tr.xs.push(xe);
                 tr.ys.push(ye);
                 tr.event = Some((xe, ye));
@@ -815,20 +991,132 @@ impl<const N: usize, S: OdeSystem<N>> Ctx<'_, N, S> {
                 return Ok(tr);
             }
             g_prev = g_new;
+            if let (true, Some(seg)) = (self.store, segment) {
+                tr.segments.push(seg);
+            }
             if self.store || last {
                 tr.xs.push(x_new);
-                tr.ys.push(y5);
+                tr.ys.push(y_new);
             }
             if last {
                 tr.info = self.info(steps, rejected, Some(err_sum), method);
                 return Ok(tr);
             }
             x = x_new;
-            y = y5;
-            k1 = k7;
+            y = y_new;
+            k1 = trial.k_new;
             h *= fac;
             fac_max = FAC_MAX;
         }
+    }
+
+    /// One DOPRI5 trial step of size h; `None` if a stage is non-finite (or its error rejects
+    /// the step, [`OdeSystem::stage_error_rejects_step`]).
+    fn dp5_trial(&mut self, x: f64, y: &[f64; N], k1: &[f64; N], h: f64) -> TrialResult<N, S> {
+        let Some((y5, _k2, k3, k4, k5, k6, k7)) = self.dopri_stages(x, y, k1, h)? else {
+            return Ok(None);
+        };
+        // b2 = 0 in DOPRI5: k2 enters neither the solution nor the estimate.
+        let est = combine(h, [E1, E3, E4, E5, E6, E7], [k1, &k3, &k4, &k5, &k6, &k7]);
+        Ok(Some(Trial {
+            y: y5,
+            k_new: k7,
+            stages: Stages::Dp5 {
+                est,
+                k: [*k1, k3, k4, k5, k6, k7],
+            },
+        }))
+    }
+
+    /// One DOP853 trial step of size h (12 stages and f at the new point); `None` as
+    /// [`Self::dp5_trial`].
+    fn dp853_trial(&mut self, x: f64, y: &[f64; N], k1: &[f64; N], h: f64) -> TrialResult<N, S> {
+        let mut k = [[0.0; N]; 16];
+        k[0] = *k1;
+        for s in 1..12 {
+            let ys = dop853_combination(y, h, &dop853::A[s], &k, s);
+            match self.stage(x + dop853::C[s] * h, &ys)? {
+                Some(v) => k[s] = v,
+                None => return Ok(None),
+            }
+        }
+        let y8 = dop853_combination(y, h, &dop853::B, &k, 12);
+        if !finite(&y8) {
+            return Ok(None);
+        }
+        match self.stage(x + h, &y8)? {
+            Some(v) => k[12] = v,
+            None => return Ok(None),
+        }
+        Ok(Some(Trial {
+            y: y8,
+            k_new: k[12],
+            stages: Stages::Dp853 { k: Box::new(k) },
+        }))
+    }
+
+    /// One stage evaluation: `None` when non-finite or when its error rejects the step.
+    fn stage(&mut self, x: f64, y: &[f64; N]) -> Result<Option<[f64; N]>, SolveError<S::Error>> {
+        match self.f(x, y) {
+            Ok(v) => Ok(v),
+            Err(SolveError::System(e)) if self.system.stage_error_rejects_step(&e) => {
+                self.stage_error = Some(e);
+                Ok(None)
+            }
+            Err(e) => Err(e),
+        }
+    }
+
+    /// The continuous extension of an accepted step from (x, y) of size h.
+    fn segment(
+        &mut self,
+        x: f64,
+        h: f64,
+        y: &[f64; N],
+        k1: &[f64; N],
+        trial: &Trial<N>,
+    ) -> Result<Segment<N>, SolveError<S::Error>> {
+        Ok(match &trial.stages {
+            Stages::Dp5 { k, .. } => {
+                let [_, k3, k4, k5, k6, k7] = k;
+                let dense = combine(h, [D1, D3, D4, D5, D6, D7], [k1, k3, k4, k5, k6, k7]);
+                let ydiff: [f64; N] = std::array::from_fn(|j| trial.y[j] - y[j]);
+                let bspl: [f64; N] = std::array::from_fn(|j| h * k1[j] - ydiff[j]);
+                Segment::Dopri {
+                    h,
+                    r: [
+                        *y,
+                        ydiff,
+                        bspl,
+                        std::array::from_fn(|j| ydiff[j] - h * k7[j] - bspl[j]),
+                        dense,
+                    ],
+                }
+            }
+            Stages::Dp853 { k } => {
+                // The three extra stages of the dense output [Hairer's dop853, CONTD8].
+                let mut k = **k;
+                for s in 13..16 {
+                    let ys = dop853_combination(y, h, &dop853::A[s], &k, s);
+                    k[s] = self.f_req(x + dop853::C[s] * h, &ys)?;
+                }
+                let dy: [f64; N] = std::array::from_fn(|j| trial.y[j] - y[j]);
+                let mut f = [[0.0; N]; 7];
+                for j in 0..N {
+                    f[0][j] = dy[j];
+                    f[1][j] = h * k[0][j] - dy[j];
+                    f[2][j] = 2.0 * dy[j] - h * (k[12][j] + k[0][j]);
+                }
+                for (r, row) in dop853::D.iter().enumerate() {
+                    for (i, ki) in k.iter().enumerate() {
+                        for j in 0..N {
+                            f[3 + r][j] += h * row[i] * ki[j];
+                        }
+                    }
+                }
+                Segment::Dop853 { h, f: Box::new(f) }
+            }
+        })
     }
 
     /// The six new DOPRI5 stages; `None` if any is non-finite.

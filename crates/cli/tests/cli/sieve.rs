@@ -131,6 +131,9 @@ fn the_json_of_a_state_echoes_the_scene() {
         assert_eq!(sol["profiles"][k].as_array().unwrap().len(), 101, "{k}");
     }
     assert_eq!(v["settings"]["preset"], "default");
+    // The integrators: DOP853 for the refined shots, DOPRI5 for the scan's.
+    assert_eq!(v["settings"]["method"], "dop853");
+    assert_eq!(v["settings"]["scan_method"], "dormand_prince");
 }
 
 #[test]

@@ -25,7 +25,7 @@ fn solve(scene: &Scene) -> (Model, Result<SteadyFlows, InclineError>) {
 
 fn rtol(model: &Model) -> f64 {
     match model.solver_record().ode.method {
-        Method::DormandPrince { rtol, .. } => rtol,
+        Method::DormandPrince { rtol, .. } | Method::Dop853 { rtol, .. } => rtol,
         Method::Rk4 { step, .. } => step.powi(4),
     }
 }

@@ -476,3 +476,114 @@ fn with_rtol_changes_only_the_tolerances() {
     );
     assert_eq!(rk4(0.01).with_rtol(1e-5), rk4(0.01));
 }
+
+fn dop853(rtol: f64, atol: f64) -> OdeConfig {
+    OdeConfig {
+        method: Method::Dop853 {
+            rtol,
+            atol,
+            initial_step: None,
+            max_steps: 100_000,
+        },
+    }
+}
+
+#[test]
+fn dop853_meets_tolerance_on_exact_solutions_with_fewer_evaluations() {
+    let decay = F(|_x, y: &[f64; 1]| [-y[0]]);
+    let osc = F(|_x, y: &[f64; 2]| [y[1], -y[0]]);
+    let lam = 50.0;
+    let logistic = F(move |_x, y: &[f64; 1]| [lam * y[0] * (1.0 - y[0])]);
+    let y0l = 1e-3;
+    let exact_l = move |x: f64| [1.0 / (1.0 + (1.0 / y0l - 1.0) * (-lam * x).exp())];
+    for (rtol, atol) in [(1e-6, 1e-9), (1e-9, 1e-12), (1e-12, 1e-14)] {
+        let cfg = dop853(rtol, atol);
+        let t = integrate(&decay, 0.0, [1.0], 10.0, &cfg, None).unwrap();
+        let e = max_err(&t.xs, &t.ys, |x| [(-x).exp()]);
+        assert!(e <= K_DP * (rtol + atol), "decay rtol {rtol}: {e}");
+        assert_eq!(*t.xs.last().unwrap(), 10.0);
+        let t = integrate(&osc, 0.0, [1.0, 0.0], 20.0, &cfg, None).unwrap();
+        let e = max_err(&t.xs, &t.ys, |x| [x.cos(), -x.sin()]);
+        let t5 = integrate(&osc, 0.0, [1.0, 0.0], 20.0, &dp(rtol, atol), None).unwrap();
+        println!(
+            "oscillator rtol {rtol:e}: err {e:.2e}, {} evaluations (DP5 {})",
+            t.info.rhs_evaluations, t5.info.rhs_evaluations
+        );
+        assert!(e <= K_DP * (rtol + atol), "oscillator rtol {rtol}: {e}");
+        if rtol <= 1e-9 {
+            assert!(t.info.rhs_evaluations < t5.info.rhs_evaluations, "{rtol}");
+        }
+        let t = integrate(&logistic, 0.0, [y0l], 1.0, &cfg, None).unwrap();
+        let e = max_err(&t.xs, &t.ys, exact_l);
+        assert!(e <= K_DP * (rtol + atol), "logistic rtol {rtol}: {e}");
+        assert_eq!(t.info.method, cfg.method);
+        // FSAL: f(x0), 1 for the initial-step estimate, 12 per attempted step, 3 more per
+        // stored step for the dense output.
+        assert_eq!(
+            t.info.rhs_evaluations,
+            2 + 12 * (t.info.steps + t.info.rejected) + 3 * t.info.steps,
+            "{:?}",
+            t.info
+        );
+        let end = solve::ode::integrate_to_end(&logistic, 0.0, [y0l], 1.0, &cfg, None).unwrap();
+        assert_eq!(
+            end.info.rhs_evaluations,
+            2 + 12 * (end.info.steps + end.info.rejected)
+        );
+        assert_eq!(end.ys.last(), t.ys.last());
+    }
+}
+
+#[test]
+fn dop853_dense_output_events_and_inversion() {
+    let osc = F(|_x, y: &[f64; 2]| [y[1], -y[0]]);
+    let (rtol, atol) = (1e-9, 1e-12);
+    let t = integrate(&osc, 0.0, [1.0, 0.0], 20.0, &dop853(rtol, atol), None).unwrap();
+    let mut worst = 0.0_f64;
+    for i in 0..=2000 {
+        let x = 20.0 * i as f64 / 2000.0;
+        let y = t.at(x).unwrap();
+        worst = worst.max((y[0] - x.cos()).abs()).max((y[1] + x.sin()).abs());
+    }
+    println!(
+        "DOP853 dense output max error {worst:.2e} over {} steps",
+        t.info.steps
+    );
+    assert!(worst <= K_DP * (rtol + atol), "{worst}");
+    // An event on the 7th-order continuous extension.
+    let cross = |_x: f64, y: &[f64; 2]| y[0];
+    let t = integrate(&osc, 0.0, [1.0, 0.0], 10.0, &dop853(rtol, atol), Some(&cross)).unwrap();
+    let (xe, ye) = t.event.unwrap();
+    assert!((xe - FRAC_PI_2).abs() <= K_DP * (rtol + atol), "{xe}");
+    assert!(ye[0].abs() <= 1e-14);
+    // A monotone component inverted on it: y1 = −sin x falls on [0, π/2].
+    let t = integrate(&osc, 0.0, [1.0, 0.0], 1.5, &dop853(rtol, atol), None).unwrap();
+    for v in [-0.1, -0.5, -0.9] {
+        let (x, _) = t.where_component(1, v).unwrap();
+        assert!((x - (-v).asin()).abs() < 1e-8, "{v}: {x}");
+    }
+}
+
+#[test]
+fn dop853_stage_errors_reject_the_step_too() {
+    let cfg = OdeConfig {
+        method: Method::Dop853 {
+            rtol: 1e-10,
+            atol: 1e-12,
+            initial_step: Some(1.5),
+            max_steps: 10_000,
+        },
+    };
+    let t = integrate(&Domain { rejects: true }, 0.0, [1.0], 1.5, &cfg, None).unwrap();
+    assert!((t.ys.last().unwrap()[0] - (-1.5f64).exp()).abs() < 1e-9);
+    // Past the end of the domain: the last stage error, at the domain's end x = ln 5.
+    match integrate(&Domain { rejects: true }, 0.0, [1.0], 3.0, &cfg, None) {
+        Err(SolveError::System(Refused(x))) => assert!((x - 5f64.ln()).abs() < 1e-6, "{x}"),
+        other => panic!("{other:?}"),
+    }
+    // The settings are validated as Dormand–Prince's are.
+    assert!(matches!(
+        dop853(f64::NAN, 1e-9).validate(),
+        Err(SolveError::InvalidConfig { name: "rtol", .. })
+    ));
+}
