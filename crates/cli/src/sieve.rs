@@ -1044,7 +1044,7 @@ pub fn describe(scene: &Scene) -> Result<String, SieveError> {
     );
     let _ = writeln!(
         out,
-        "  state variables: logit(nu/nu_m), ln w, H = w'/w, hold-up, dissipation integral"
+        "  integrated in s = ln P (P = P_top + hold-up above; full shots DOP853, scan shots Dormand-Prince 5(4)); state: logit(nu/nu_m), ln w, H = w'/w, depth z, dissipation integral"
     );
     let _ = writeln!(
         out,
