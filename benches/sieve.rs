@@ -36,6 +36,23 @@ fn solves(c: &mut Criterion) {
         g.bench_function(format!("solve-near/fig6.4-m{m_t}/default"), |b| {
             b.iter(|| black_box(&next).solve_near(w).expect("state"))
         });
+        // The same warm solves as a history makes them: ten steps of 1 % in m_t, each from the
+        // last w_top, inside one pool entry (a history runs in one; a solve called alone
+        // wakes the pool's second core for itself). Time per solve = time / 10.
+        let steps: Vec<Model> = (1..=10)
+            .map(|k| model.with_holdup(m_t * 0.99f64.powi(k)).expect("valid"))
+            .collect();
+        g.bench_function(format!("solve-near-x10-in-pool/fig6.4-m{m_t}/default"), |b| {
+            b.iter(|| {
+                solve::pool::in_pool(|| {
+                    let mut w = w;
+                    for m in &steps {
+                        w = black_box(m).solve_near(w).expect("state").w_top;
+                    }
+                    w
+                })
+            })
+        });
     }
     let model = Model::new(&scene(20.0)).expect("valid scene");
     let march = MarchConfig::preset(Preset::Default);
