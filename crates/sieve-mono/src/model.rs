@@ -50,6 +50,12 @@ const PACKING_GUARD: f64 = 1e-100;
 const X_GUARD: f64 = 230.258_509_299_404_57;
 /// The column stops as diluted where ν falls below this fraction of ν_top.
 const DILUTION_FACTOR: f64 = 1e-3;
+/// The predictor round of the refinement runs at this many full rtol (`solve::shooting`'s
+/// default is the geometric mean of the scan and full rtols, 3.2e-7 at the default preset):
+/// at 3e-8 it puts the root within the acceptance tolerance of the first round of full shots,
+/// which then needs no second round (at m_t = 4: 4 full shots → 2), and a DOP853 shot at 3e-8
+/// costs only ~1.35 times one at 3.2e-7 (docs/performance.md).
+const PREDICTOR_REL_TOL: f64 = 30.0;
 /// The scan's relative tolerance (the sign of the residual needs few digits).
 const SCAN_RTOL: f64 = 1e-4;
 
@@ -323,7 +329,10 @@ impl Model {
         let root = RootConfig::preset(preset.solve());
         let ladder = (scan_rtol > rtol).then_some(Ladder { scan_rtol, rtol });
         let w_range = (s.w_top_min, s.w_top_max);
-        let shooting = ShootingConfig::new(w_range, scan, root, ladder);
+        let shooting = ShootingConfig {
+            predictor_rel_tol: Some(PREDICTOR_REL_TOL),
+            ..ShootingConfig::new(w_range, scan, root, ladder)
+        };
         shooting.validate()?;
         Ok(Model {
             scene: scene.clone(),

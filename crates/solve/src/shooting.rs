@@ -248,6 +248,12 @@ pub struct ShootingConfig {
     pub polish_rel_tol: f64,
     /// Most residual evaluations of each paired stage before falling back to Brent, ≥ 2.
     pub polish_iterations: usize,
+    /// The rtol of the predictor round between the coarse and full stages, in units of the
+    /// full rtol (finite, ≥ 1); `None`: the geometric mean of the scan and full rtols. A
+    /// predictor within `polish_rel_tol` full rtol of the root lets the first round of full
+    /// shots accept its candidate; a tighter one costs more per shot (as tol^(−1/(q+1)) for an
+    /// integrator of order q).
+    pub predictor_rel_tol: Option<f64>,
     /// A refined sign change is a pole, not a root, when |r| there exceeds this fraction of
     /// the smaller |r| at the bracket ends. > 0.
     pub pole_fraction: f64,
@@ -295,6 +301,7 @@ impl ShootingConfig {
             coarse_first_offset: 0.01,
             polish_rel_tol: 10.0,
             polish_iterations: 8,
+            predictor_rel_tol: None,
             pole_fraction: 1e-3,
             near_ratio: 1.05,
             near_evaluations: 80,
@@ -351,6 +358,9 @@ impl ShootingConfig {
             self.polish_iterations as f64,
             ">= 2",
         )?;
+        if let Some(k) = self.predictor_rel_tol {
+            check(k.is_finite() && k >= 1.0, "predictor_rel_tol", k, "finite, >= 1")?;
+        }
         check(
             self.near_ratio.is_finite() && self.near_ratio > 1.0,
             "near_ratio",
@@ -747,7 +757,10 @@ fn refine<P: Shooting>(
             let bounds = widen.apply((lo, hi), 1.0);
             // The predictor round, skipped for a full fidelity no tighter than the scan.
             let (start, offset) = if rtol < scan_rtol {
-                let mid = (scan_rtol * rtol).sqrt();
+                let mid = match cfg.predictor_rel_tol {
+                    Some(k) => (k * rtol).min(scan_rtol),
+                    None => (scan_rtol * rtol).sqrt(),
+                };
                 match secant_pair_step(
                     pairs(Fidelity::Intermediate(mid)),
                     coarse_x,

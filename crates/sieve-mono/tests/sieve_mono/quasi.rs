@@ -31,8 +31,13 @@ fn a_state_satisfies_hydrostatics_the_energy_balance_and_the_sieve_balances() {
     assert!(s.hydrostatic_residual < 1e-7, "{}", s.hydrostatic_residual);
     assert!(s.energy_balance_residual < 1e-7, "{}", s.energy_balance_residual);
     assert!(s.surface_pressure < 1e-6, "{}", s.surface_pressure);
-    // The root: the energy residual (6.33) vanishes to the root finder's tolerance.
-    assert!(s.root.residual.abs() < 1e-10, "{:?}", s.root);
+    // The root: w_top is accepted when its secant step is below 10·rtol·w_top (the reported
+    // error), and the energy residual (6.33), itself integrated to rtol = 1e-9, vanishes to
+    // that scale: below 10·rtol. (Until session 9 a second round of full shots over-converged
+    // it to ~1e-11; the rule never promised that, and the residual is not known below ~rtol.)
+    let rtol = 1e-9;
+    assert!(s.root.w_top_error <= 10.0 * rtol * s.w_top + 1e-12, "{:?}", s.root);
+    assert!(s.root.residual.abs() < 10.0 * rtol, "{:?}", s.root);
     // (6.32) corrected: P0 = M^C(lambda0) - M~^T at the base, to rounding.
     let r = s.base.rates;
     assert!(

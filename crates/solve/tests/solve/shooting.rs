@@ -104,6 +104,34 @@ fn every_root_of_a_cubic_up_the_ladder() {
 }
 
 #[test]
+fn a_tighter_predictor_saves_rounds_of_full_shots_at_the_same_accuracy() {
+    // The intermediate residual shifts the root by about its rtol: at the default
+    // √(scan·full) = 3.2e-6 the first full round's step exceeds 10·rtol and a second round
+    // follows; at 3·rtol the predictor is inside the acceptance rule and one round does.
+    let run = |k: Option<f64>| {
+        let p = Noisy::new(cubic, LADDER.scan_rtol);
+        let cfg = ShootingConfig {
+            predictor_rel_tol: k,
+            ..config(Some(LADDER))
+        };
+        let roots = all_roots(&p, &cfg, Ok).unwrap();
+        let xs: Vec<f64> = roots.accepted.iter().map(|f| f.x).collect();
+        let rule = cfg.root.x_tol + cfg.polish_rel_tol * LADDER.rtol * 4.0;
+        for (x, exact) in xs.iter().zip([1.0, 2.5, 4.0]) {
+            assert!((x - exact).abs() <= rule, "{k:?}: {x} vs {exact}");
+        }
+        (xs.len(), p.shots.get())
+    };
+    let (n0, shots0) = run(None);
+    let (n1, shots1) = run(Some(3.0));
+    assert_eq!((n0, n1), (3, 3));
+    assert!(
+        shots1 < shots0,
+        "full shots: {shots1} with the tight predictor, {shots0} without"
+    );
+}
+
+#[test]
 fn without_a_ladder_brent_refines_at_full_fidelity() {
     let p = Noisy::new(cubic, 0.0);
     let cfg = config(None);
@@ -322,6 +350,7 @@ fn every_setting_is_validated() {
         ("pole_fraction", Box::new(|c| c.pole_fraction = f64::INFINITY)),
         ("polish_rel_tol", Box::new(|c| c.polish_rel_tol = -1.0)),
         ("polish_iterations", Box::new(|c| c.polish_iterations = 1)),
+        ("predictor_rel_tol", Box::new(|c| c.predictor_rel_tol = Some(0.5))),
         ("near_ratio", Box::new(|c| c.near_ratio = 1.0)),
         ("near_evaluations", Box::new(|c| c.near_evaluations = 0)),
     ];
