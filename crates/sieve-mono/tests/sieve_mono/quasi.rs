@@ -36,7 +36,11 @@ fn a_state_satisfies_hydrostatics_the_energy_balance_and_the_sieve_balances() {
     // that scale: below 10·rtol. (Until session 9 a second round of full shots over-converged
     // it to ~1e-11; the rule never promised that, and the residual is not known below ~rtol.)
     let rtol = 1e-9;
-    assert!(s.root.w_top_error <= 10.0 * rtol * s.w_top + 1e-12, "{:?}", s.root);
+    assert!(
+        s.root.w_top_error <= 10.0 * rtol * s.w_top + 1e-12,
+        "{:?}",
+        s.root
+    );
     assert!(s.root.residual.abs() < 10.0 * rtol, "{:?}", s.root);
     // (6.32) corrected: P0 = M^C(lambda0) - M~^T at the base, to rounding.
     let r = s.base.rates;
