@@ -19,7 +19,7 @@
 //! (6.56), as the text does by Newton–Raphson. The corrected flow rate is (6.11) at
 //! ν₀ + ν₁, 𝒯₀ + 𝒯₁, u₁ and λ₀ + λ₁ at the mesh.
 
-use boundary::sieve::first_order::{Perturbation, ZerothOrder};
+use boundary::sieve::first_order::{FirstOrderRates, Perturbation, ZerothOrder};
 use kinetic::Coefficients;
 use solve::SolveError;
 use solve::ode::{Method, OdeConfig, OdeSystem, Trajectory, integrate, integrate_to_end};
@@ -40,6 +40,13 @@ struct Fields {
     u: f64,
     du: f64,
     dt_dm: f64,
+}
+
+impl Fields {
+    /// The zeroth-order energy flux Q₀ = −2k₀𝒯₀H₀ here, eqs. (6.5), (6.6), (6.28).
+    fn energy_flux(&self) -> Result<f64, SieveError> {
+        Ok(-2.0 * self.co.conductivity(self.t)? * self.t * self.big_h)
+    }
 }
 
 /// The first-order problem on one quasi-steady state.
@@ -287,8 +294,9 @@ impl Model {
                 max_steps: 100_000,
             },
         };
-        // One shot from 𝒯₁(0) = τ: the boundary values, the integration to L, the residual.
-        let shot = |tau: f64| -> Result<Trial, SieveError> {
+        // The sieve's conditions at 𝒯₁(0) = τ: ν₁(0) from (6.46) with P₁(0) = 0 (6.55), λ₁ from
+        // (6.57) corrected (P₁ at the sieve is linear in λ₁), and the first-order rates there.
+        let at_sieve = |tau: f64| -> Result<(f64, f64, FirstOrderRates), SieveError> {
             let (nu1, _, _) = problem.algebraic(&f0, 0.0, tau)?;
             let pert = |lambda: f64| Perturbation {
                 nu: nu1,
@@ -300,7 +308,11 @@ impl Model {
             let r0 = self.sieve.first_order(&zeroth, &pert(0.0))?;
             let r1 = self.sieve.first_order(&zeroth, &pert(1.0))?;
             let lambda1 = -r0.pressure / (r1.pressure - r0.pressure);
-            let r = self.sieve.first_order(&zeroth, &pert(lambda1))?;
+            Ok((nu1, lambda1, self.sieve.first_order(&zeroth, &pert(lambda1))?))
+        };
+        // One shot from 𝒯₁(0) = τ: the boundary values, the integration to L, the residual.
+        let shot = |tau: f64| -> Result<Trial, SieveError> {
+            let (nu1, lambda1, r) = at_sieve(tau)?;
             let y0 = [0.0, tau, r.energy_flux];
             let event = |y: f64, s: &[f64; 3]| match problem.fields(y) {
                 Ok(f) => f.pressure + s[0] - p_top,
@@ -314,8 +326,7 @@ impl Model {
                     value: top,
                 });
             };
-            let fl = problem.fields(l)?;
-            let q0_l = -2.0 * fl.co.conductivity(fl.t)? * fl.t * fl.big_h;
+            let q0_l = problem.fields(l)?.energy_flux()?;
             let residual = (q0_l + s[2]) / q0_base.abs().max(f64::MIN_POSITIVE);
             let profile = traj
                 .xs
@@ -353,18 +364,7 @@ impl Model {
             // is linear in τ: two integrations to β predict τ, and the secant starts there.
             Err(SieveError::FirstOrder { .. }) => {
                 let at_beta = |tau: f64| -> Result<f64, SieveError> {
-                    let (nu1, _, _) = problem.algebraic(&f0, 0.0, tau)?;
-                    let pert = |lambda: f64| Perturbation {
-                        nu: nu1,
-                        temperature: tau,
-                        lambda,
-                        u: f0.u,
-                        dudy: f0.du,
-                    };
-                    let r0 = self.sieve.first_order(&zeroth, &pert(0.0))?;
-                    let r1 = self.sieve.first_order(&zeroth, &pert(1.0))?;
-                    let lambda1 = -r0.pressure / (r1.pressure - r0.pressure);
-                    let r = self.sieve.first_order(&zeroth, &pert(lambda1))?;
+                    let (_, _, r) = at_sieve(tau)?;
                     let end = integrate_to_end(
                         &problem,
                         0.0,
@@ -375,8 +375,7 @@ impl Model {
                     )
                     .map_err(|e| first_order_failure(e, state.base.depth))?;
                     let s = end.ys.last().copied().unwrap_or([f64::NAN; 3]);
-                    let fb = problem.fields(state.base.depth)?;
-                    let q0_b = -2.0 * fb.co.conductivity(fb.t)? * fb.t * fb.big_h;
+                    let q0_b = problem.fields(state.base.depth)?.energy_flux()?;
                     Ok((q0_b + s[2]) / q0_base.abs().max(f64::MIN_POSITIVE))
                 };
                 let (r0, r1) = (at_beta(0.0)?, at_beta(scale)?);

@@ -100,7 +100,8 @@ impl QuasiSteady {
     /// The state at any height y ≥ 0 in the depth layout [x, ln w, H, m, ∫Γ] (m: P₀ − P_top,
     /// the hold-up above y). Up to the free surface β it is the column's (below the evaluation
     /// plane, its end values); above β the column's dilute top continued as the isothermal
-    /// atmosphere it is there (H = 0, P₀ = νw_top², so ν = ν_top·e^{−(y−β)/w_top²} and
+    /// atmosphere it is there ((6.24) with (6.26) in the dilute limit: H = 0,
+    /// P₀ = νw_top², so ν = ν_top·e^{−(y−β)/w_top²} and
     /// m = P_top(e^{−(y−β)/w_top²} − 1)): the state a smaller `flow.nu_top` would have
     /// integrated, where the first-order surface L lies above β. `None` below 0 or
     /// non-finite.
