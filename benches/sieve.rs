@@ -1,5 +1,5 @@
 //! Cost of the Chapter 6 solves (issue 10 targets: one quasi-steady solve ≤ 1 ms cold and
-//! ≤ 0.2 ms warm-started; a history from m_t = 20 to 2 ≤ 50 ms; α_opt at one hold-up ≤ 10 ms),
+//! ≤ 0.2 ms warm-started (`solve-continued`, from the last state); a history from m_t = 20 to 2 ≤ 50 ms; α_opt at one hold-up ≤ 10 ms),
 //! side by side with the Chapter 4 ones (`benches/incline.rs`). Results: `docs/performance.md`.
 //!
 //! Run: `cargo bench --bench sieve -- --warm-up-time 1 --measurement-time 5`.
@@ -30,11 +30,16 @@ fn solves(c: &mut Criterion) {
         g.bench_function(format!("solve/fig6.4-m{m_t}/default"), |b| {
             b.iter(|| black_box(&model).solve().expect("state"))
         });
-        // The next hold-up of a history (1 % lower), from the last w_top.
-        let w = model.unique_state().expect("state").w_top;
+        // The next hold-up of a history (1 % lower), from the last w_top (a bracket search)
+        // and from the last state (its tangent: how a history continues).
+        let state = model.unique_state().expect("state");
+        let w = state.w_top;
         let next = model.with_holdup(0.99 * m_t).expect("valid");
         g.bench_function(format!("solve-near/fig6.4-m{m_t}/default"), |b| {
             b.iter(|| black_box(&next).solve_near(w).expect("state"))
+        });
+        g.bench_function(format!("solve-continued/fig6.4-m{m_t}/default"), |b| {
+            b.iter(|| black_box(&next).solve_continued(&state).expect("state"))
         });
         // The same warm solves as a history makes them: ten steps of 1 % in m_t, each from the
         // last w_top, inside one pool entry (a history runs in one; a solve called alone
@@ -53,6 +58,20 @@ fn solves(c: &mut Criterion) {
                 })
             })
         });
+        g.bench_function(
+            format!("solve-continued-x10-in-pool/fig6.4-m{m_t}/default"),
+            |b| {
+                b.iter(|| {
+                    solve::pool::in_pool(|| {
+                        let mut s = state.clone();
+                        for m in &steps {
+                            s = black_box(m).solve_continued(&s).expect("state");
+                        }
+                        s.w_top
+                    })
+                })
+            },
+        );
     }
     let model = Model::new(&scene(20.0)).expect("valid scene");
     let march = MarchConfig::preset(Preset::Default);

@@ -14,6 +14,14 @@ use crate::model::Model;
 use crate::quasi::{QuasiSteady, SieveShooting};
 use crate::scene::Order;
 
+/// The expected relative error of the tangent predictor of [`Model::solve_continued`] per
+/// |Δ ln w_top|·|Δm_t|/m_t: the first offset of its predictor round.
+const CONTINUATION_ERROR: f64 = 0.1;
+/// The smallest first offset, relative to w_top (a step of zero length predicts exactly).
+const CONTINUATION_FLOOR: f64 = 1e-7;
+/// The smallest half-width of the trust region in ln w_top.
+const CONTINUATION_TRUST_FLOOR: f64 = 1e-3;
+
 /// One accepted point of a history: a quasi-steady state at the hold-up of that time.
 #[derive(Debug, Clone, PartialEq)]
 pub struct HistoryPoint {
@@ -155,7 +163,7 @@ impl MarchSystem<1> for Drain<'_> {
         }
         let at = self.model.with_holdup(m[0])?;
         let state = match warm {
-            Some((w, ..)) => at.solve_near(w.w_top).or_else(|_| at.unique_state())?,
+            Some((w, ..)) => at.solve_continued(w).or_else(|_| at.unique_state())?,
             None => at.unique_state()?,
         };
         if !self.corrected {
@@ -207,6 +215,46 @@ impl Model {
                 },
             })?;
         self.accept(found)
+    }
+
+    /// The quasi-steady state at this model's hold-up on the branch of `from`, a state of the
+    /// same scene at a nearby hold-up (histories, sweeps in m_t): w_top predicted along
+    /// `from`'s tangent ([`crate::quasi::Tangent`]), then the ladder's predictor round and
+    /// rounds of full shots from there (`solve::shooting::root_continued`: no scan, no bracket
+    /// search), confined to half the predicted change of ln w_top around the prediction, and
+    /// the checks of [`Model::solve`]. Where `from` has no tangent or the continuation fails
+    /// (a prediction that is off, a state that fails its checks), [`Model::solve_near`] from
+    /// the prediction: the same state at the cost of a bracket search.
+    ///
+    /// # Errors
+    /// As [`Model::solve_near`].
+    pub fn solve_continued(&self, from: &QuasiSteady) -> Result<QuasiSteady, SieveError> {
+        let (a, b) = self.shooting.range;
+        let Some(t) = from.tangent else {
+            return self.solve_near(from.w_top.clamp(a, b));
+        };
+        let m = self.scene.flow.m_t;
+        let dln = t.dln_w_dm * (m - t.m_t);
+        let prediction = (from.w_top * dln.exp()).clamp(a, b);
+        if !prediction.is_finite() {
+            return self.solve_near(from.w_top.clamp(a, b));
+        }
+        in_pool(|| {
+            let problem = SieveShooting { model: self };
+            // The tangent's error is second order: ~ |Δ ln w|·|Δm|/m times a constant measured
+            // at 0.03–0.3 on Fig 6.4's sieve (docs/performance.md).
+            let expected = CONTINUATION_ERROR * dln.abs() * ((m - t.m_t) / t.m_t).abs();
+            let offset = expected.max(CONTINUATION_FLOOR) * prediction;
+            let half = (0.5 * dln.abs()).max(CONTINUATION_TRUST_FLOOR);
+            let trust = (
+                (prediction * (-half).exp()).max(a),
+                (prediction * half.exp()).min(b),
+            );
+            shooting::root_continued(&problem, prediction, offset, trust, &self.shooting)
+                .ok()
+                .and_then(|found| self.accept(found).ok())
+                .map_or_else(|| self.solve_near(prediction), Ok)
+        })
     }
 
     /// The one quasi-steady state at the scene's hold-up ([`Model::solve`]); the nearest to

@@ -58,6 +58,9 @@ const DILUTION_FACTOR: f64 = 1e-3;
 const PREDICTOR_REL_TOL: f64 = 30.0;
 /// The scan's relative tolerance (the sign of the residual needs few digits).
 const SCAN_RTOL: f64 = 1e-4;
+/// The step of ∂r/∂m_t along a shot ([`Model::residual_holdup_slope`]), relative to m_t: its
+/// truncation error is ~1e-6 relative, and the dense output's error is smooth in s.
+const HOLDUP_DIFFERENCE: f64 = 1e-3;
 
 /// Solver settings actually used (recorded in every result).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -585,6 +588,13 @@ impl Model {
                 });
             }
         }
+        self.base_from(z, &y, target)
+    }
+
+    /// The base state of a column whose end (evaluation plane) is at depth z with state `y`
+    /// in the depth layout [x, ln w, H, m, ∫Γ], for hold-up `target`: λ₀ from (6.32) and the
+    /// energy residual of (6.33).
+    fn base_from(&self, z: f64, y: &[f64; N_STATE], target: f64) -> Result<BaseState, SieveError> {
         let co = self.coefficients(z, y[3], y[0], target)?;
         let nu = co.nu();
         let w = y[1].exp();
@@ -638,5 +648,26 @@ impl Model {
     pub fn residual(&self, w_top: f64, ode: &OdeConfig) -> Result<f64, SieveError> {
         let shot = self.shoot(w_top, ode, false)?;
         Ok(self.base(&shot)?.residual)
+    }
+
+    /// ∂r/∂m_t at fixed w_top: the energy residual of `shot`'s column cut at the hold-ups
+    /// m_t − h and m_t − 2h (its dense output; the column above a hold-up does not depend on
+    /// the hold-up below it), by the one-sided second-order difference with h = 1e-3·m_t.
+    /// `None` for the conditions at the centres (their end is an event, not a fixed s), a shot
+    /// that did not end at m_t, or a residual that could not be evaluated.
+    pub(crate) fn residual_holdup_slope(&self, shot: &Shot, r0: f64) -> Option<f64> {
+        if self.conditions_at != ConditionsAt::Mesh || shot.stop != StopReason::Target {
+            return None;
+        }
+        let m_t = self.scene.flow.m_t;
+        let h = HOLDUP_DIFFERENCE * m_t;
+        let r = |m: f64| -> Option<f64> {
+            let s = (shot.surface_pressure + m).ln();
+            let raw = shot.trajectory.at(s)?;
+            let y = depth_layout(shot.surface_pressure, s, &raw);
+            self.base_from(raw[3], &y, m).ok().map(|b| b.residual)
+        };
+        let slope = (3.0 * r0 - 4.0 * r(m_t - h)? + r(m_t - 2.0 * h)?) / (2.0 * h);
+        slope.is_finite().then_some(slope)
     }
 }

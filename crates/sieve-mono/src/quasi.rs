@@ -38,7 +38,23 @@ pub struct QuasiSteady {
     /// |Q₀(0) − ∫Γ₀ dY| relative to the gross energy throughput (|Q₀| + ∫Γ₀ + 𝓕 + 𝓓 + |Ẽ^T|
     /// + (3/2)ṁ₁w₀²): the global energy balance, (6.25) integrated.
     pub energy_balance_residual: f64,
+    /// The branch of states through this one, to first order in the hold-up (`None` where
+    /// the root was not refined by secant rounds, or for the conditions at the centres):
+    /// what [`Model::solve_continued`] predicts from.
+    pub tangent: Option<Tangent>,
     pub(crate) shot: Shot,
+}
+
+/// d ln w_top/d m_t along a branch of quasi-steady states at the hold-up `m_t`: by the
+/// implicit function theorem on r(w_top, m_t) = 0, −(∂r/∂m_t)/(w_top ∂r/∂w_top), with
+/// ∂r/∂w_top the accepted secant round's chord and ∂r/∂m_t the residual of the root's own
+/// column cut a little higher (`Model::residual_holdup_slope`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tangent {
+    /// The hold-up of the state.
+    pub m_t: f64,
+    /// d ln w_top/d m_t there.
+    pub dln_w_dm: f64,
 }
 
 /// How a root was found.
@@ -281,7 +297,13 @@ impl Model {
                 });
             }
         }
+        let tangent = f.slope.and_then(|r_w| {
+            let r_m = self.residual_holdup_slope(&shot, base.residual)?;
+            let dln_w_dm = -r_m / (f.x * r_w);
+            dln_w_dm.is_finite().then_some(Tangent { m_t, dln_w_dm })
+        });
         Ok(QuasiSteady {
+            tangent,
             w_top: f.x,
             m_dot: self.flux.mass_flux(&base, m_t),
             flux_law: self.flux.name(),

@@ -64,6 +64,10 @@
 //!    2 (1989) 321–325.
 //! 5. J. E. Dennis, R. B. Schnabel, *Numerical Methods for Unconstrained Optimization and
 //!    Nonlinear Equations*, SIAM 1996, ch. 6 and 8 (backtracking line search, Broyden's update).
+//! 6. K. Gustafsson, "Control-theoretic techniques for stepsize selection in implicit
+//!    Runge–Kutta methods", *ACM Trans. Math. Software* 20 (1994) 496–517; E. Hairer,
+//!    G. Wanner, *Solving Ordinary Differential Equations II*, 2nd ed., Springer 1996, §IV.8
+//!    (the predictive step-size controller).
 
 pub mod continuation;
 mod dop853;

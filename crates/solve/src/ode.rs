@@ -591,6 +591,26 @@ pub(crate) const D5: f64 = 701980252875.0 / 199316789632.0;
 pub(crate) const D6: f64 = -1453857185.0 / 822651844.0;
 pub(crate) const D7: f64 = 69997945.0 / 29380423.0;
 
+/// The predictive factor of Gustafsson's controller after an accepted step of length h and
+/// error `err` that followed an accepted step of length `h_acc` and error `err_acc`
+/// (crate reference 6, as in RADAU5):
+/// `SAFETY·(h/h_acc)·(err_acc/err²)^(−exponent)`, clamped as [`step_factor`]. Where the error
+/// grows along the solution (a required step that shrinks step by step, as down the sieve's
+/// column, whose errors rise steadily into its packed layer), the standard factor keeps
+/// proposing the last step and every other trial is rejected; the predictive one follows the
+/// trend. The step taken is the smaller of the two proposals.
+#[inline(always)]
+pub(crate) fn predictive_factor(h_ratio: f64, err: f64, err_acc: f64, exponent: f64, fac_max: f64) -> f64 {
+    if err == 0.0 {
+        return fac_max;
+    }
+    (SAFETY * h_ratio * (err_acc / (err * err)).powf(-exponent)).clamp(FAC_MIN, fac_max)
+}
+
+/// The error of the earlier step is taken at least this large (a step far inside the
+/// tolerance says little about the trend; RADAU5's floor).
+const PREDICTIVE_ERR_FLOOR: f64 = 1e-2;
+
 /// Step-size controller: safety factor and bounds on the change per step \[1, §II.4\].
 pub(crate) const SAFETY: f64 = 0.9;
 pub(crate) const FAC_MIN: f64 = 0.2;
@@ -909,6 +929,8 @@ impl<const N: usize, S: OdeSystem<N>> Ctx<'_, N, S> {
         let (mut steps, mut rejected) = (0usize, 0usize);
         let mut err_sum = 0.0;
         let mut fac_max = FAC_MAX;
+        // The last accepted step and its error (floored), for the predictive controller.
+        let mut accepted: Option<(f64, f64)> = None;
         loop {
             if steps + rejected >= max_steps {
                 return Err(SolveError::MaxSteps { steps: max_steps, x });
@@ -942,7 +964,8 @@ impl<const N: usize, S: OdeSystem<N>> Ctx<'_, N, S> {
                 fac_max = 1.0;
                 continue;
             }
-            let fac = step_factor(err, -1.0 / pair.order(), fac_max);
+            let exponent = -1.0 / pair.order();
+            let mut fac = step_factor(err, exponent, fac_max);
             if err > 1.0 {
                 rejected += 1;
                 h *= fac;
@@ -1005,6 +1028,10 @@ impl<const N: usize, S: OdeSystem<N>> Ctx<'_, N, S> {
             x = x_new;
             y = y_new;
             k1 = trial.k_new;
+            if let Some((h_acc, err_acc)) = accepted {
+                fac = fac.min(predictive_factor(h / h_acc, err, err_acc, exponent, fac_max));
+            }
+            accepted = Some((h, err.max(PREDICTIVE_ERR_FLOOR)));
             h *= fac;
             fac_max = FAC_MAX;
         }

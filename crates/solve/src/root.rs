@@ -823,6 +823,9 @@ pub struct Accepted<T> {
     pub step: f64,
     /// Evaluations of f done (candidates and partners).
     pub evaluations: usize,
+    /// The last partner (x + h, f there): with (x, f) the chord, whose slope is f' at x to
+    /// about |h|·f''.
+    pub partner: (f64, f64),
 }
 
 /// Paired secant rounds that end on an evaluated point: each round evaluates the iterate x
@@ -863,6 +866,7 @@ pub fn accept_pairs<T, E, F: FnMut(f64, f64) -> (Result<(f64, T), E>, Result<f64
                 payload,
                 step,
                 evaluations,
+                partner: (round.points[1], round.values[1]),
             });
         }
         last_f = fx;

@@ -14,6 +14,9 @@
 //! - [`bracket_near`] / [`root_near`]: an outward bracket search from a guess (factors
 //!   q, q², q⁴, … on both sides), then the same refinement: for sweeps and continuation, where
 //!   a neighbouring root is known.
+//! - [`root_continued`]: the ladder's predictor and full rounds from an accurate prediction
+//!   (a tangent along a branch of roots), confined to a trust region: continuation without a
+//!   scan or bracket search.
 //! - [`roots_of_samples`]: the sign changes of an already sampled residual with a continuous
 //!   interpolant (e.g. along one trajectory's dense output), each refined by Brent.
 //!
@@ -52,8 +55,8 @@ mod resolve;
 use crate::Preset;
 use crate::error::{SolveError, check};
 use crate::root::{
-    RootConfig, ScanConfig, accept_pairs, find_root, find_root_from, paired_polish, scan_adaptive_batch,
-    secant_pair_step,
+    Accepted, RootConfig, ScanConfig, accept_pairs, find_root, find_root_from, paired_polish,
+    scan_adaptive_batch, secant_pair_step,
 };
 
 /// Which accuracy an evaluation of the residual is wanted at.
@@ -466,6 +469,10 @@ pub struct Found<S> {
     pub error: f64,
     /// How it was refined.
     pub method: Method,
+    /// dr/dx at x at full fidelity where the refinement ended on a secant round: the slope of
+    /// the chord through x and its partner (the last offset, ~ the error of the round before,
+    /// away), to about that offset times r''/r'. `None` after Brent or an exact zero.
+    pub slope: Option<f64>,
     /// The full shot at x.
     pub shot: S,
 }
@@ -688,6 +695,7 @@ pub fn root_in_bracket<P: Shooting>(
         evaluations: refined.evaluations,
         error: refined.error,
         method: refined.method,
+        slope: refined.slope,
         shot,
     })
 }
@@ -698,6 +706,7 @@ struct Refined<S> {
     evaluations: usize,
     error: f64,
     method: Method,
+    slope: Option<f64>,
     shot: Option<(f64, S)>,
 }
 
@@ -717,6 +726,7 @@ fn refine<P: Shooting>(
             evaluations: 1,
             error: 0.0,
             method: Method::Exact,
+            slope: None,
             shot: None,
         });
     }
@@ -753,44 +763,15 @@ fn refine<P: Shooting>(
         };
         if let Ok((coarse_x, coarse_evaluations)) = coarse {
             spent += coarse_evaluations;
-            let rtol = ladder.rtol;
             let bounds = widen.apply((lo, hi), 1.0);
-            // The predictor round, skipped for a full fidelity no tighter than the scan.
-            let (start, offset) = if rtol < scan_rtol {
-                let mid = match cfg.predictor_rel_tol {
-                    Some(k) => (k * rtol).min(scan_rtol),
-                    None => (scan_rtol * rtol).sqrt(),
-                };
-                match secant_pair_step(
-                    pairs(Fidelity::Intermediate(mid)),
-                    coarse_x,
-                    scan_rtol * coarse_x,
-                    bounds,
-                ) {
-                    Ok(step) => {
-                        spent += 2;
-                        (step.next, 10.0 * mid * step.next)
-                    }
-                    Err(_) => (coarse_x, scan_rtol * coarse_x),
-                }
-            } else {
-                (coarse_x, scan_rtol * coarse_x)
-            };
-            let candidate = |x0: f64, x1: f64| problem.shot_and_value(x0, x1);
-            match accept_pairs(
-                candidate,
-                start,
-                offset,
-                bounds,
-                cfg.polish_rel_tol * rtol,
-                &paired,
-            ) {
-                Ok(a) => {
+            match full_rounds(problem, coarse_x, scan_rtol * coarse_x, bounds, ladder, cfg) {
+                Ok((a, predictor)) => {
                     return Ok(Refined {
                         x: a.x,
-                        evaluations: spent + a.evaluations,
+                        evaluations: spent + predictor + a.evaluations,
                         error: a.step,
                         method: Method::Secant,
+                        slope: chord_slope(a.x, a.f, a.partner),
                         shot: Some((a.f, a.payload)),
                     });
                 }
@@ -819,6 +800,7 @@ fn refine<P: Shooting>(
                     evaluations: spent + r.evaluations,
                     error: r.bracket.1 - r.bracket.0,
                     method: Method::Brent,
+                    slope: None,
                     shot: None,
                 });
             }
@@ -838,6 +820,61 @@ fn refine<P: Shooting>(
         fa: f64::NAN,
         fb: f64::NAN,
     }))
+}
+
+/// The slope of the chord through (x, f) and `partner`, if finite and non-zero.
+fn chord_slope(x: f64, f: f64, (xp, fp): (f64, f64)) -> Option<f64> {
+    let slope = (fp - f) / (xp - x);
+    (slope.is_finite() && slope != 0.0).then_some(slope)
+}
+
+/// The root accepted by [`full_rounds`] and the evaluations of its predictor round.
+type FullRounds<S, E> = Result<(Accepted<S>, usize), SolveError<E>>;
+
+/// Steps 2 and 3 of the ladder (module docs) from `start`, with a first offset `offset` (about
+/// the error of `start`): the predictor round at the intermediate fidelity, then the rounds of
+/// full shots. Returns the accepted root and the evaluations of the predictor round.
+fn full_rounds<P: Shooting>(
+    problem: &P,
+    start: f64,
+    offset: f64,
+    bounds: (f64, f64),
+    ladder: Ladder,
+    cfg: &ShootingConfig,
+) -> FullRounds<P::Shot, P::Error> {
+    let (scan_rtol, rtol) = (ladder.scan_rtol, ladder.rtol);
+    let paired = RootConfig {
+        max_iterations: cfg.polish_iterations,
+        ..cfg.root
+    };
+    // The predictor round, skipped for a full fidelity no tighter than the scan.
+    let (start, offset, spent) = if rtol < scan_rtol {
+        let mid = match cfg.predictor_rel_tol {
+            Some(k) => (k * rtol).min(scan_rtol),
+            None => (scan_rtol * rtol).sqrt(),
+        };
+        match secant_pair_step(
+            |xs: [f64; 2]| problem.pair(xs, Fidelity::Intermediate(mid)),
+            start,
+            offset,
+            bounds,
+        ) {
+            Ok(step) => (step.next, 10.0 * mid * step.next, 2),
+            Err(_) => (start, offset, 0),
+        }
+    } else {
+        (start, offset, 0)
+    };
+    let candidate = |x0: f64, x1: f64| problem.shot_and_value(x0, x1);
+    accept_pairs(
+        candidate,
+        start,
+        offset,
+        bounds,
+        cfg.polish_rel_tol * rtol,
+        &paired,
+    )
+    .map(|a| (a, spent))
 }
 
 /// No sign change found by the outward search of [`bracket_near`].
@@ -959,6 +996,64 @@ pub fn root_near<P: Shooting>(
             bracket: (lo, hi),
             rejection,
         }
+    })
+}
+
+/// A root continued from a prediction (e.g. the tangent predictor along a branch of roots in
+/// a history or sweep): steps 2 and 3 of the ladder (module docs) from `prediction` with a
+/// first offset `offset` (about the prediction's expected error), no scan and no bracket
+/// search. Every iterate stays inside `trust` (where the caller's branch is the only root),
+/// so a prediction that is off falls outside and fails rather than finding another root; the
+/// caller then falls back to [`root_near`]. The result's `bracket` is the accepted point and
+/// its partner.
+///
+/// # Errors
+/// `InvalidConfig` without a ladder ([`ShootingConfig::ladder`]: the full rounds need its
+/// rtol), for a prediction outside `trust` or a `trust` outside `cfg.range`; `LeftInterval`
+/// when an iterate leaves `trust`; `NotConverged` after `polish_iterations`; `System` from
+/// the shots.
+pub fn root_continued<P: Shooting>(
+    problem: &P,
+    prediction: f64,
+    offset: f64,
+    trust: (f64, f64),
+    cfg: &ShootingConfig,
+) -> Result<Found<P::Shot>, SolveError<P::Error>> {
+    let ladder = cfg.ladder.ok_or(SolveError::InvalidConfig {
+        name: "ladder",
+        value: f64::NAN,
+        range: "a scan rtol and a full rtol (continuation runs the ladder's full rounds)",
+    })?;
+    let (a, b) = cfg.range;
+    check(
+        a <= trust.0 && trust.0 < trust.1 && trust.1 <= b,
+        "trust",
+        trust.0,
+        "an interval inside the range",
+    )
+    .map_err(SolveError::widen)?;
+    check(
+        (trust.0..=trust.1).contains(&prediction),
+        "prediction",
+        prediction,
+        "inside trust",
+    )
+    .map_err(SolveError::widen)?;
+    let (acc, predictor) = full_rounds(problem, prediction, offset, trust, ladder, cfg)?;
+    let (lo, hi) = if acc.partner.0 < acc.x {
+        (acc.partner.0, acc.x)
+    } else {
+        (acc.x, acc.partner.0)
+    };
+    Ok(Found {
+        x: acc.x,
+        residual: acc.f,
+        bracket: (lo, hi),
+        evaluations: predictor + acc.evaluations,
+        error: acc.step,
+        method: Method::Secant,
+        slope: chord_slope(acc.x, acc.f, acc.partner),
+        shot: acc.payload,
     })
 }
 

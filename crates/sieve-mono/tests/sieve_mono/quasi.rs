@@ -208,3 +208,46 @@ fn the_column_slopes_are_the_chapter_6_relations() {
         }
     }
 }
+
+/// A state's tangent is d ln w_top/dm_t along its branch (against a central difference of
+/// accurate solves); continuing from it to a 1 % lower hold-up gives the bracket search's
+/// state from the predictor round and one round of full shots; a tangent from another scene
+/// (α = 2) predicts badly and costs only the fall-back to the bracket search.
+#[test]
+fn a_state_continues_along_its_tangent() {
+    for m_t in [4.0, 20.0] {
+        let model = Model::new(&scene(1.1, 1.0, m_t)).unwrap();
+        let s = model.unique_state().unwrap();
+        let t = s.tangent.unwrap();
+        assert_eq!(t.m_t, m_t);
+        let ln_w = |m: f64| {
+            let mut sc = scene(1.1, 1.0, m);
+            sc.solver.preset = sieve_mono::scene::PresetName::Accurate;
+            Model::new(&sc).unwrap().unique_state().unwrap().w_top.ln()
+        };
+        let h = 1e-3 * m_t;
+        let d = (ln_w(m_t + h) - ln_w(m_t - h)) / (2.0 * h);
+        println!("m_t {m_t}: tangent {} difference {d}", t.dln_w_dm);
+        assert!(
+            (t.dln_w_dm - d).abs() < 1e-3 * d.abs(),
+            "m_t {m_t}: {} vs {d}",
+            t.dln_w_dm
+        );
+        let next = model.with_holdup(0.99 * m_t).unwrap();
+        let near = next.solve_near(s.w_top).unwrap();
+        let cont = next.solve_continued(&s).unwrap();
+        // Both roots are accepted within 10 rtol of w_top (rtol 1e-9).
+        assert!(
+            (cont.w_top / near.w_top - 1.0).abs() < 2e-8,
+            "{} {}",
+            cont.w_top,
+            near.w_top
+        );
+        assert!((cont.m_dot / near.m_dot - 1.0).abs() < 1e-7);
+        assert!(cont.root.evaluations <= 4, "{:?}", cont.root);
+        assert!(cont.tangent.is_some());
+        let other = Model::new(&scene(1.1, 2.0, m_t)).unwrap().unique_state().unwrap();
+        let fallback = next.solve_continued(&other).unwrap();
+        assert!((fallback.w_top / near.w_top - 1.0).abs() < 2e-8);
+    }
+}

@@ -6,7 +6,7 @@ use solve::SolveError;
 use solve::root::{RootConfig, ScanConfig};
 use solve::shooting::{
     Fidelity, Ladder, Method, NearFailure, Rejection, Shooting, ShootingConfig, Widen, all_roots,
-    bracket_near, root_near, roots_of_samples,
+    bracket_near, root_continued, root_near, roots_of_samples,
 };
 use std::cell::Cell;
 
@@ -247,6 +247,55 @@ fn the_root_nearest_a_guess() {
         }
         other => panic!("{other:?}"),
     }
+}
+
+#[test]
+fn a_root_continued_from_a_prediction() {
+    let cfg = config(Some(LADDER));
+    // A prediction 1e-4 off the root at 2.5, with an offset of that size: the predictor round
+    // and rounds of full shots, no scan (the intermediate noise of `Noisy`, 1e-6, takes two
+    // full rounds), fewer evaluations than the bracket search from the same point.
+    let p = Noisy::new(cubic, LADDER.scan_rtol);
+    let pred = 2.5 * (1.0 + 1e-4);
+    let f = root_continued(&p, pred, 2.5e-4, (2.4, 2.6), &cfg).unwrap();
+    assert!((f.x - 2.5).abs() <= 10.0 * LADDER.rtol * 2.5, "{f:?}");
+    assert!((f.x - 2.5).abs() <= f.error * 1.5 + 1e-15, "{f:?}");
+    assert_eq!(f.evaluations, p.evaluations.get() + p.shots.get(), "{f:?}");
+    assert!(f.evaluations <= 6, "{f:?}");
+    let near = Noisy::new(cubic, LADDER.scan_rtol);
+    root_near(&near, pred, &cfg).unwrap();
+    assert!(near.evaluations.get() + near.shots.get() > f.evaluations);
+    assert_eq!(f.method, Method::Secant);
+    assert!(f.bracket.0 <= f.x && f.x <= f.bracket.1);
+    // The slope is r'(2.5) = (2.5 − 1)(2.5 − 4) = −2.25, to about the last offset.
+    let slope = f.slope.unwrap();
+    assert!((slope + 2.25).abs() < 1e-5, "{slope}");
+    // A root outside the trust region is not found: the iterate leaves it.
+    let p = Noisy::new(cubic, LADDER.scan_rtol);
+    match root_continued(&p, 2.3, 1e-3, (2.2, 2.4), &cfg) {
+        Err(SolveError::LeftInterval { lo, hi, .. }) => assert_eq!((lo, hi), (2.2, 2.4)),
+        other => panic!("{other:?}"),
+    }
+    // Settings: a prediction outside the trust region, a trust region outside the range, no
+    // ladder.
+    for (pred, trust, c) in [
+        (2.45, (2.46, 2.6), cfg),
+        (2.5, (0.1, 2.6), cfg),
+        (2.5, (2.4, 2.6), config(None)),
+    ] {
+        match root_continued(&p, pred, 1e-4, trust, &c) {
+            Err(SolveError::InvalidConfig { name, .. }) => {
+                assert!(["prediction", "trust", "ladder"].contains(&name), "{name}");
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+    // A failing shot is the system's error.
+    let dead = Noisy::new(|_| Err("dead".into()), 0.0);
+    assert!(matches!(
+        root_continued(&dead, 2.5, 1e-4, (2.4, 2.6), &cfg),
+        Err(SolveError::System(_))
+    ));
 }
 
 #[test]
