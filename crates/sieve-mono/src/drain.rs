@@ -17,8 +17,6 @@ use crate::scene::Order;
 /// The expected relative error of the tangent predictor of [`Model::solve_continued`] per
 /// |Δ ln w_top|·|Δm_t|/m_t: the first offset of its predictor round.
 const CONTINUATION_ERROR: f64 = 0.1;
-/// The smallest first offset, relative to w_top (a step of zero length predicts exactly).
-const CONTINUATION_FLOOR: f64 = 1e-7;
 /// The smallest half-width of the trust region in ln w_top.
 const CONTINUATION_TRUST_FLOOR: f64 = 1e-3;
 
@@ -235,17 +233,34 @@ impl Model {
         };
         let m = self.scene.flow.m_t;
         let dln = t.dln_w_dm * (m - t.m_t);
-        let prediction = (from.w_top * dln.exp()).clamp(a, b);
+        let prediction = from.w_top * dln.exp();
         if !prediction.is_finite() {
             return self.solve_near(from.w_top.clamp(a, b));
         }
+        // The tangent's error is second order: ~ |Δ ln w|·|Δm|/m times a constant measured at
+        // 0.03–0.3 on Fig 6.4's sieve (docs/performance.md).
+        let expected = CONTINUATION_ERROR * dln.abs() * ((m - t.m_t) / t.m_t).abs();
+        self.solve_predicted(prediction, expected, dln.abs())
+    }
+
+    /// The quasi-steady state from a prediction of w_top with an expected relative error
+    /// `expected`, made from a state whose ln w_top differs by `change` (continuation in m_t,
+    /// or in a vibration parameter): `solve::shooting::root_continued` from it with a first
+    /// offset of `expected`, inside half of `change` (at least 1e-3) around it, and the
+    /// checks of [`Model::solve`]; [`Model::solve_near`] from the prediction where that fails.
+    pub(crate) fn solve_predicted(
+        &self,
+        prediction: f64,
+        expected: f64,
+        change: f64,
+    ) -> Result<QuasiSteady, SieveError> {
+        let (a, b) = self.shooting.range;
+        let prediction = prediction.clamp(a, b);
         in_pool(|| {
             let problem = SieveShooting { model: self };
-            // The tangent's error is second order: ~ |Δ ln w|·|Δm|/m times a constant measured
-            // at 0.03–0.3 on Fig 6.4's sieve (docs/performance.md).
-            let expected = CONTINUATION_ERROR * dln.abs() * ((m - t.m_t) / t.m_t).abs();
-            let offset = expected.max(CONTINUATION_FLOOR) * prediction;
-            let half = (0.5 * dln.abs()).max(CONTINUATION_TRUST_FLOOR);
+            // A prediction expected within the acceptance tolerance skips the predictor round.
+            let offset = expected * prediction;
+            let half = (0.5 * change).max(CONTINUATION_TRUST_FLOOR);
             let trust = (
                 (prediction * (-half).exp()).max(a),
                 (prediction * half.exp()).min(b),

@@ -832,8 +832,8 @@ fn chord_slope(x: f64, f: f64, (xp, fp): (f64, f64)) -> Option<f64> {
 type FullRounds<S, E> = Result<(Accepted<S>, usize), SolveError<E>>;
 
 /// Steps 2 and 3 of the ladder (module docs) from `start`, with a first offset `offset` (about
-/// the error of `start`): the predictor round at the intermediate fidelity, then the rounds of
-/// full shots. Returns the accepted root and the evaluations of the predictor round.
+/// the error of `start`): the predictor round at the intermediate fidelity (none where
+/// `offset` is within the acceptance tolerance), then the rounds of full shots. Returns the accepted root and the evaluations of the predictor round.
 fn full_rounds<P: Shooting>(
     problem: &P,
     start: f64,
@@ -847,7 +847,22 @@ fn full_rounds<P: Shooting>(
         max_iterations: cfg.polish_iterations,
         ..cfg.root
     };
-    // The predictor round, skipped for a full fidelity no tighter than the scan.
+    // The predictor round, skipped for a full fidelity no tighter than the scan, and for a
+    // start already within the acceptance tolerance (then the first round of full shots,
+    // with a pair 10 tolerances apart, accepts it).
+    let accept = cfg.polish_rel_tol * rtol * start.abs();
+    if offset <= accept {
+        let candidate = |x0: f64, x1: f64| problem.shot_and_value(x0, x1);
+        return accept_pairs(
+            candidate,
+            start,
+            10.0 * accept,
+            bounds,
+            cfg.polish_rel_tol * rtol,
+            &paired,
+        )
+        .map(|a| (a, 0));
+    }
     let (start, offset, spent) = if rtol < scan_rtol {
         let mid = match cfg.predictor_rel_tol {
             Some(k) => (k * rtol).min(scan_rtol),

@@ -270,6 +270,12 @@ fn a_root_continued_from_a_prediction() {
     // The slope is r'(2.5) = (2.5 − 1)(2.5 − 4) = −2.25, to about the last offset.
     let slope = f.slope.unwrap();
     assert!((slope + 2.25).abs() < 1e-5, "{slope}");
+    // A prediction expected within the acceptance tolerance (10 rtol) skips the predictor
+    // round: one round of full shots.
+    let p = Noisy::new(cubic, LADDER.scan_rtol);
+    let f = root_continued(&p, 2.5 * (1.0 + 1e-10), 2.5e-10, (2.4, 2.6), &cfg).unwrap();
+    assert_eq!((f.evaluations, p.shots.get()), (2, 1), "{f:?}");
+    assert!((f.x - 2.5).abs() <= 10.0 * LADDER.rtol * 2.5, "{f:?}");
     // A root outside the trust region is not found: the iterate leaves it.
     let p = Noisy::new(cubic, LADDER.scan_rtol);
     match root_continued(&p, 2.3, 1e-3, (2.2, 2.4), &cfg) {
