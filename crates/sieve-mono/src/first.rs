@@ -503,7 +503,7 @@ impl Model {
         let h = 1e-3 * m_t;
         let at = |m: f64| -> Result<Corrected, SieveError> {
             let model = self.with_holdup(m)?;
-            let q = model.solve_near(state.w_top).or_else(|_| model.unique_state())?;
+            let q = model.solve_continued(state).or_else(|_| model.unique_state())?;
             model.first_order(&q, tol, 50)
         };
         let cs = [at(m_t - h)?, at(m_t + h)?, at(m_t - 0.5 * h)?, at(m_t + 0.5 * h)?];

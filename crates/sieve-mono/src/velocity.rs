@@ -78,7 +78,7 @@ impl Sensitivity {
         let base = model.carry_to(Model::new(&accurate)?);
         let solve_at = |m: f64| -> Result<QuasiSteady, SieveError> {
             let at = base.with_holdup(m)?;
-            at.solve_near(state.w_top).or_else(|_| at.unique_state())
+            at.solve_continued(state).or_else(|_| at.unique_state())
         };
         Ok(Sensitivity {
             states: [

@@ -34,6 +34,17 @@ pub trait OdeSystem<const N: usize> {
         [1.0; N]
     }
 
+    /// Whether the Dormand–Prince steps also follow Gustafsson's predictive controller (the
+    /// smaller of its factor and the standard one after two accepted steps; crate reference
+    /// 6): for a system whose required step shrinks steadily along the solution, where the
+    /// standard factor alone keeps proposing about the last step and every other trial is
+    /// rejected (the sieve's column, whose errors rise into its packed layer: DOP853 rejected
+    /// ~30 % of its trials there). Where the required step does not trend, it only shortens
+    /// some steps (the incline's solves took 3–5 % longer with it). Default: false.
+    fn predictive_steps(&self) -> bool {
+        false
+    }
+
     /// Whether the error `e` of a Dormand–Prince trial stage rejects the step (retried
     /// shorter, as a non-finite stage is) instead of ending the integration: for a system whose
     /// domain ends (a packing limit) where a long trial step may reach past it while the
@@ -598,7 +609,7 @@ pub(crate) const D7: f64 = 69997945.0 / 29380423.0;
 /// grows along the solution (a required step that shrinks step by step, as down the sieve's
 /// column, whose errors rise steadily into its packed layer), the standard factor keeps
 /// proposing the last step and every other trial is rejected; the predictive one follows the
-/// trend. The step taken is the smaller of the two proposals.
+/// trend. The step taken is the smaller of the two proposals ([`OdeSystem::predictive_steps`]).
 #[inline(always)]
 pub(crate) fn predictive_factor(h_ratio: f64, err: f64, err_acc: f64, exponent: f64, fac_max: f64) -> f64 {
     if err == 0.0 {
@@ -930,6 +941,7 @@ impl<const N: usize, S: OdeSystem<N>> Ctx<'_, N, S> {
         let mut err_sum = 0.0;
         let mut fac_max = FAC_MAX;
         // The last accepted step and its error (floored), for the predictive controller.
+        let predictive = self.system.predictive_steps();
         let mut accepted: Option<(f64, f64)> = None;
         loop {
             if steps + rejected >= max_steps {
@@ -1028,10 +1040,12 @@ impl<const N: usize, S: OdeSystem<N>> Ctx<'_, N, S> {
             x = x_new;
             y = y_new;
             k1 = trial.k_new;
-            if let Some((h_acc, err_acc)) = accepted {
-                fac = fac.min(predictive_factor(h / h_acc, err, err_acc, exponent, fac_max));
+            if predictive {
+                if let Some((h_acc, err_acc)) = accepted {
+                    fac = fac.min(predictive_factor(h / h_acc, err, err_acc, exponent, fac_max));
+                }
+                accepted = Some((h, err.max(PREDICTIVE_ERR_FLOOR)));
             }
-            accepted = Some((h, err.max(PREDICTIVE_ERR_FLOOR)));
             h *= fac;
             fac_max = FAC_MAX;
         }

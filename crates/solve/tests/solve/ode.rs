@@ -588,23 +588,43 @@ fn dop853_stage_errors_reject_the_step_too() {
     ));
 }
 
-/// Along y' = y² towards its pole at x = 1 (y = 1/(1 − x)) the step each point needs shrinks
-/// steadily. The standard controller alone keeps proposing about the last step there: DOP853
-/// had 41 of its 85 trials rejected. The predictive factor (crate reference 6) follows the
-/// trend (1 rejection). The accepted steps' errors are held to the tolerance either way, and
-/// the error at y = 1000 stays ~1e-7 relative (the pole amplifies the local errors).
+/// y' = y² (towards its pole at x = 1: y = 1/(1 − x)), opting in to the predictive
+/// controller.
+struct Pole;
+impl OdeSystem<1> for Pole {
+    type Error = Infallible;
+    fn rhs(&self, _x: f64, y: &[f64; 1]) -> Result<[f64; 1], Infallible> {
+        Ok([y[0] * y[0]])
+    }
+    fn predictive_steps(&self) -> bool {
+        true
+    }
+}
+
+/// Along y' = y² towards its pole at x = 1 the step each point needs shrinks steadily. The
+/// standard controller alone keeps proposing about the last step: DOP853 had 41 of its 85
+/// trials rejected. With the predictive factor (crate reference 6,
+/// `OdeSystem::predictive_steps`) it follows the trend (1 rejection). The accepted steps'
+/// errors are held to the tolerance either way, and the error at y = 1000 stays ~1e-7
+/// relative (the pole amplifies the local errors).
 #[test]
 fn the_predictive_controller_follows_a_shrinking_step() {
-    let pole = F(|_x, y: &[f64; 1]| [y[0] * y[0]]);
+    let standard = F(|_x, y: &[f64; 1]| [y[0] * y[0]]);
     let x_end = 0.999;
     for cfg in [dp(1e-9, 1e-12), dop853(1e-9, 1e-12)] {
-        let t = integrate(&pole, 0.0, [1.0], x_end, &cfg, None).unwrap();
+        let t = integrate(&Pole, 0.0, [1.0], x_end, &cfg, None).unwrap();
+        let s = integrate(&standard, 0.0, [1.0], x_end, &cfg, None).unwrap();
         let rel = (t.ys.last().unwrap()[0] * (1.0 - x_end) - 1.0).abs();
+        let rel_s = (s.ys.last().unwrap()[0] * (1.0 - x_end) - 1.0).abs();
         println!(
-            "{:?}: {} steps, {} rejected, rel error {rel:.1e}",
-            cfg.method, t.info.steps, t.info.rejected
+            "{:?}: predictive {} steps, {} rejected, rel error {rel:.1e}; standard {} / {}, {rel_s:.1e}",
+            cfg.method, t.info.steps, t.info.rejected, s.info.steps, s.info.rejected
         );
         assert!(10 * t.info.rejected <= t.info.steps, "{:?}", t.info);
-        assert!(rel < 1e-6, "{rel}");
+        assert!(t.info.rejected <= s.info.rejected);
+        assert!(rel < 1e-6 && rel_s < 1e-6, "{rel} {rel_s}");
     }
+    // DOP853's standard controller: about every other trial rejected.
+    let s = integrate(&standard, 0.0, [1.0], x_end, &dop853(1e-9, 1e-12), None).unwrap();
+    assert!(3 * s.info.rejected >= s.info.steps, "{:?}", s.info);
 }
