@@ -60,7 +60,8 @@ pub struct Tangent {
 /// How a root was found.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RootRecord {
-    /// The scan bracket.
+    /// The bracket it was refined from: the scan's, or for a continued root
+    /// ([`Model::solve_continued`]) the accepted point and the root of its last step.
     pub bracket: (f64, f64),
     /// The residual at the root.
     pub residual: f64,
