@@ -237,8 +237,8 @@ impl Model {
         if !prediction.is_finite() {
             return self.solve_near(from.w_top.clamp(a, b));
         }
-        // The tangent's error is second order: ~ |Δ ln w|·|Δm|/m times a constant measured at
-        // 0.03–0.3 on Fig 6.4's sieve (docs/performance.md).
+        // The tangent's error is second order: ~ |Δ ln w|·|Δm|/m times a constant, measured at
+        // 0.003–0.3 on Fig 6.4's sieve for 1 % steps at m_t = 2 to 40 (docs/performance.md).
         let expected = CONTINUATION_ERROR * dln.abs() * ((m - t.m_t) / t.m_t).abs();
         self.solve_predicted(prediction, expected, dln.abs())
     }

@@ -118,7 +118,6 @@ impl Model {
         u: f64,
         solved: &RefCell<Vec<(f64, f64)>>,
     ) -> Result<f64, SieveError> {
-        let t0 = std::time::Instant::now();
         let model = self.with_vibration(v)?;
         let predicted = predict_ln_w(&solved.borrow(), u);
         let state = match predicted {
@@ -133,16 +132,6 @@ impl Model {
             }
             None => model.unique_state()?,
         };
-        if std::env::var("OPTTRACE").is_ok() {
-            eprintln!(
-                "u {u:.8} w {:.6e} pred {:?} solve {:.1} us ev {} mdot {:.12e}",
-                state.w_top,
-                predicted.map(|p| (p.0.exp() / state.w_top - 1.0, p.2)),
-                t0.elapsed().as_secs_f64() * 1e6,
-                state.root.evaluations,
-                state.m_dot
-            );
-        }
         solved.borrow_mut().push((u, state.w_top.ln()));
         Ok(state.m_dot)
     }

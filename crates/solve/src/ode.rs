@@ -770,31 +770,29 @@ fn run<const N: usize, S: OdeSystem<N>>(
             atol,
             initial_step,
             max_steps,
-        } => ctx.dopri(
-            x0,
-            y0,
-            x_end,
-            (rtol, atol),
-            initial_step,
-            max_steps,
-            config.method,
-            Pair::Dp5,
-        ),
-        Method::Dop853 {
+        }
+        | Method::Dop853 {
             rtol,
             atol,
             initial_step,
             max_steps,
-        } => ctx.dopri(
-            x0,
-            y0,
-            x_end,
-            (rtol, atol),
-            initial_step,
-            max_steps,
-            config.method,
-            Pair::Dp853,
-        ),
+        } => {
+            let pair = if matches!(config.method, Method::Dop853 { .. }) {
+                Pair::Dp853
+            } else {
+                Pair::Dp5
+            };
+            ctx.dopri(
+                x0,
+                y0,
+                x_end,
+                (rtol, atol),
+                initial_step,
+                max_steps,
+                config.method,
+                pair,
+            )
+        }
         Method::Rk4 { step, max_steps } => ctx.rk4(x0, y0, x_end, step, max_steps, config.method),
     }
 }

@@ -26,7 +26,8 @@
 //!    the scan bracket's chord, to `coarse_rel_tol` scan rtol (Brent at scan fidelity if they
 //!    fail);
 //! 2. one predictor round ([`crate::root::secant_pair_step`]) at the intermediate fidelity
-//!    √(scan_rtol·rtol) (skipped when rtol ≥ scan_rtol);
+//!    (`predictor_rel_tol` full rtol, or √(scan_rtol·rtol); skipped when rtol ≥ scan_rtol,
+//!    and for a start already within the acceptance tolerance of step 3);
 //! 3. rounds at full fidelity whose candidate is the full shot ([`crate::root::accept_pairs`]),
 //!    accepted when the secant step from it is below `x_tol + polish_rel_tol·rtol·|x|`; that
 //!    step is the reported error, and the accepted shot is the result.
@@ -832,8 +833,8 @@ fn chord_slope(x: f64, f: f64, (xp, fp): (f64, f64)) -> Option<f64> {
 type FullRounds<S, E> = Result<(Accepted<S>, usize), SolveError<E>>;
 
 /// Steps 2 and 3 of the ladder (module docs) from `start`, with a first offset `offset` (about
-/// the error of `start`): the predictor round at the intermediate fidelity (none where
-/// `offset` is within the acceptance tolerance), then the rounds of full shots. Returns the accepted root and the evaluations of the predictor round.
+/// the error of `start`): the predictor round at the intermediate fidelity, then the rounds
+/// of full shots. Returns the accepted root and the evaluations of the predictor round.
 fn full_rounds<P: Shooting>(
     problem: &P,
     start: f64,
@@ -847,23 +848,14 @@ fn full_rounds<P: Shooting>(
         max_iterations: cfg.polish_iterations,
         ..cfg.root
     };
-    // The predictor round, skipped for a full fidelity no tighter than the scan, and for a
-    // start already within the acceptance tolerance (then the first round of full shots,
-    // with a pair 10 tolerances apart, accepts it).
-    let accept = cfg.polish_rel_tol * rtol * start.abs();
-    if offset <= accept {
-        let candidate = |x0: f64, x1: f64| problem.shot_and_value(x0, x1);
-        return accept_pairs(
-            candidate,
-            start,
-            10.0 * accept,
-            bounds,
-            cfg.polish_rel_tol * rtol,
-            &paired,
-        )
-        .map(|a| (a, 0));
-    }
-    let (start, offset, spent) = if rtol < scan_rtol {
+    let rel_tol = cfg.polish_rel_tol * rtol;
+    let accept = rel_tol * start.abs();
+    // The predictor round, skipped for a start already within the acceptance tolerance (the
+    // first round of full shots, with a pair 10 tolerances apart, accepts it) and for a full
+    // fidelity no tighter than the scan.
+    let (start, offset, spent) = if offset <= accept {
+        (start, 10.0 * accept, 0)
+    } else if rtol < scan_rtol {
         let mid = match cfg.predictor_rel_tol {
             Some(k) => (k * rtol).min(scan_rtol),
             None => (scan_rtol * rtol).sqrt(),
@@ -881,15 +873,7 @@ fn full_rounds<P: Shooting>(
         (start, offset, 0)
     };
     let candidate = |x0: f64, x1: f64| problem.shot_and_value(x0, x1);
-    accept_pairs(
-        candidate,
-        start,
-        offset,
-        bounds,
-        cfg.polish_rel_tol * rtol,
-        &paired,
-    )
-    .map(|a| (a, spent))
+    accept_pairs(candidate, start, offset, bounds, rel_tol, &paired).map(|a| (a, spent))
 }
 
 /// No sign change found by the outward search of [`bracket_near`].
