@@ -2,7 +2,9 @@
 //! Jenkins–Richman (1985, ref. 1) closure of Chapter 2 with the Lun–Savage radial distribution
 //! (eq. (2.9)), the coefficient A of the corrected Maxwellian (eq. (3.12)), the function h of
 //! eq. (4.11), the dimensionless constitutive relations of Chapters 4 and 6 and the
-//! right-hand sides of the steady layer equations (4.9), (4.12), (6.29), (6.30).
+//! right-hand sides of the steady layer equations (4.9), (4.12), (6.29), (6.30); and the
+//! binary-mixture closure of Chapter 7 ([`JenkinsMancini`], eqs. (7.2)–(7.21), module docs
+//! of its coefficients [`BinaryCoefficients`]).
 //!
 //! **Architecture invariant:** every function is closed-form and total on its validated
 //! domain; no iteration, no quadrature, no I/O, no allocation.
@@ -44,6 +46,9 @@
 //! * Eq. (4.9): the χ² term enters with `+`, not `−`; eq. (6.29): `+ 3(1−e)/𝓜₀`.
 //!   Both follow from (4.2)–(4.7) / (6.24)–(6.27) and are checked numerically in the tests.
 //! * Eq. (3.12): A = π[1 + 5/(8G)]/(12√2) (the √2 in the denominator).
+//! * Eq. (7.6): g_ik = +1/(1 − ν) + …, not −1/(1 − ν) (g → 1 as ν → 0; Carnahan–Starling for
+//!   one species). Eq. (7.20): the K_BB term is K_BB/r^{1/2}, not K_BB/r^{5/2} (a column of B
+//!   alone must conduct as the same particles labelled A; tested).
 //!
 //! Evidence and numbers: `docs/parts/kinetic.md`.
 //!
@@ -54,12 +59,17 @@
 //!    restitution on stresses developed by sheared granular materials, Acta Mech. 63 (1986).
 //! 3. N. F. Carnahan, K. E. Starling, Equation of state for nonattracting rigid spheres,
 //!    J. Chem. Phys. 51 (1969).
+//! 4. J. T. Jenkins, F. Mancini, Balance laws and constitutive relations for plane flows of a
+//!    dense, binary mixture of smooth, nearly elastic, circular disks, J. Appl. Mech. 54
+//!    (1987), the simple theory Chapter 7 uses in its three-dimensional form.
 
+mod binary;
 mod closure;
 mod error;
 mod relations;
 mod restitution;
 
+pub use binary::{BinaryCoefficients, JenkinsMancini, SIZE_RATIO_LIMIT};
 pub use closure::{Coefficients, DEFAULT_NU_M, JenkinsRichman, ValueAndSlope};
 pub use error::KineticError;
 pub use relations::{ColumnSlopes, CoreSlopes};

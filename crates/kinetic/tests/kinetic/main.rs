@@ -1,5 +1,6 @@
 //! Integration tests of the kinetic crate (one binary, modules per topic).
 
+mod binary;
 mod common;
 mod cs;
 mod derivatives;
