@@ -42,6 +42,21 @@ pub enum BoundaryError {
         /// The quantity that overflowed.
         quantity: &'static str,
     },
+    /// The momentum balance at a sieve, eq. (7.28) corrected, has no admissible common
+    /// shielding factor: λ = (P + Σ_i M̃_i^T)/Σ_i M_i^C(λ = 1) is negative (the pressure is
+    /// less than the momentum carried out through the holes) or not finite (no collisional
+    /// momentum to scale).
+    #[error(
+        "the momentum balance at the sieve (7.28) needs lambda = {lambda}, not a finite number >= 0 (pressure P = {pressure}, momentum transported through the holes sum M~_i^T = {transport})"
+    )]
+    NegativeShielding {
+        /// The λ the balance requires.
+        lambda: f64,
+        /// The pressure P at the sieve.
+        pressure: f64,
+        /// Σ_i M̃_i^T (≤ 0), the momentum carried by the particles leaving.
+        transport: f64,
+    },
     /// A closure (kinetic-layer) error, e.g. A(ν) diverging at ν = 0.
     #[error(transparent)]
     Kinetic(#[from] kinetic::KineticError),

@@ -43,6 +43,7 @@
 //! [`SpeciesMesh::prefactor`]: geometry::sieve::SpeciesMesh::prefactor
 //! [`SpeciesMesh::weighted_moment`]: geometry::sieve::SpeciesMesh::weighted_moment
 
+pub mod binary;
 pub mod first_order;
 pub mod monosized;
 

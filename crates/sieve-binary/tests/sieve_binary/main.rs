@@ -1,0 +1,6 @@
+//! Integration tests of the Chapter 7 binary model (one binary, modules per topic).
+
+mod common;
+mod physics;
+mod scene;
+mod segregation;
