@@ -47,15 +47,17 @@ pub const N_STATE: usize = 5;
 /// diverge only at ν = 1, not at random close packing (about 0.64): the theory's cold dense
 /// layers reach ν ≈ 0.9 (Fig 7.3's scene), which the closure allows and real spheres do not
 /// ([`crate::QuasiSteady::nu_max`] reports how dense a state is).
-pub const NU_GUARD: f64 = 0.99;
+pub const NU_GUARD: f64 = 0.9;
 /// The column stops as running away hot where T exceeds this many times 1 + tr B (in
 /// m_A gσ_A): with a collisional conductivity only (7.20), k ∝ n² → 0 as the hot base dilutes,
 /// T' = −Q/k grows without bound, and the column has a singularity at a finite depth.
 const T_GUARD: f64 = 1e4;
 /// The column stops as diluted where ν falls below this fraction of ν_top.
 const DILUTION_FACTOR: f64 = 1e-3;
-/// The most steps of one shot (module docs of [`Model::new`]'s settings).
-const MAX_STEPS: usize = 5_000;
+/// The most steps of one refined shot: a column takes 50–300 at rtol 1e-9.
+const MAX_STEPS: usize = 3_000;
+/// The most steps of one scan shot (rtol 1e-4): 20–60 for a column that holds the hold-ups.
+const MAX_SCAN_STEPS: usize = 1_000;
 /// The scan's relative tolerance (the sign of the residual needs few digits).
 pub(crate) const SCAN_RTOL: f64 = 1e-4;
 
@@ -79,7 +81,7 @@ impl StopReason {
     fn describe(self) -> &'static str {
         match self {
             StopReason::Target => "held the hold-ups",
-            StopReason::Packing => "packed (nu = 0.99)",
+            StopReason::Packing => "packed (nu = 0.9)",
             StopReason::Runaway => {
                 "ran away hot (T above 1e4 (1 + tr B): a collisional conductivity vanishes with the density)"
             }
@@ -243,7 +245,7 @@ impl Model {
                 rtol,
                 atol: rtol,
                 initial_step: None,
-                max_steps: MAX_STEPS,
+                max_steps: MAX_SCAN_STEPS,
             },
             SCAN_RTOL.max(rtol),
         );

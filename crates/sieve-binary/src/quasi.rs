@@ -36,6 +36,8 @@ use crate::model::{BaseState, Model, SCAN_RTOL, Shot};
 const PILOT_RTOL: f64 = 1e-6;
 /// The pilot search in φ stops at a bracket this narrow.
 const PILOT_PHI_TOL: f64 = 1e-4;
+/// The trust region of a warm start about the last state, in (ln w_top, φ).
+const WARM_REGION: [f64; 2] = [0.2, 1.0];
 /// Halvings of a step in φ that leaves the branch of states.
 const MAX_HALVINGS: usize = 6;
 /// A root of the inner problem continues the branch when its w_top is within this log-factor
@@ -103,6 +105,8 @@ impl Shooting for AtComposition<'_> {
 /// The quasi-steady state at two hold-ups.
 #[derive(Debug, Clone)]
 pub struct QuasiSteady {
+    /// The hold-ups (m_tA, m_tB) it holds.
+    pub m_t: [f64; 2],
     /// The free-surface unknowns (w_top, φ = ln(ν_B/ν_A)).
     pub top: [f64; 2],
     /// The full shot (its dense trajectory: the profiles).
@@ -146,8 +150,20 @@ struct Pair<'a> {
 impl NewtonSystem<2> for Pair<'_> {
     type Error = BinaryError;
 
+    /// A column that does not hold the hold-ups (it packed, diluted or ran away) is a point
+    /// outside the domain of the residuals: NaN, so that the line search shortens the step.
     fn residual(&self, x: &[f64; 2]) -> Result<[f64; 2], BinaryError> {
-        self.model.residuals(x[0].exp(), x[1], &self.model.record().ode)
+        match self.model.residuals(x[0].exp(), x[1], &self.model.record().ode) {
+            Err(
+                BinaryError::ShotEnded { .. }
+                | BinaryError::NegativeShielding { .. }
+                | BinaryError::Kinetic(_),
+            ) => Ok([f64::NAN; 2]),
+            Err(BinaryError::Solve(e)) if !matches!(*e, solve::SolveError::InvalidConfig { .. }) => {
+                Ok([f64::NAN; 2])
+            }
+            other => other,
+        }
     }
 
     /// Forward differences, both columns in parallel.
@@ -318,8 +334,28 @@ impl Model {
         // state): secant steps from φ₀ (the first with slope −1), growing at most 4-fold, a
         // step off the end of the branch halved, until the sign changes; then Brent's method
         // on the bracket to PILOT_PHI_TOL.
-        let phi0 = (f.m_tb / f.m_ta).ln().clamp(-lim, lim);
-        let h0 = h(phi0)?;
+        // The first composition: the well-mixed one; where the energy balance has no root
+        // there, compositions farther out on both sides, 2, 4, 8, … away.
+        let mixed = (f.m_tb / f.m_ta).ln().clamp(-lim, lim);
+        let (phi0, h0) = 'first: {
+            let first_error = match h(mixed) {
+                Ok(v) => break 'first (mixed, v),
+                Err(e @ BinaryError::NoQuasiSteadyState { .. }) => e,
+                Err(e) => return Err(e),
+            };
+            let mut d = 2.0;
+            while d <= 2.0 * lim {
+                for phi in [mixed - d, mixed + d] {
+                    if phi.abs() <= lim
+                        && let Ok(v) = h(phi)
+                    {
+                        break 'first (phi, v);
+                    }
+                }
+                d *= 2.0;
+            }
+            return Err(first_error);
+        };
         let search: Result<f64, BinaryError> = 'search: {
             let (mut a, mut ha) = (phi0, h0);
             let mut last_step = ha;
@@ -388,7 +424,7 @@ impl Model {
         };
         let last = *seen.last().unwrap_or(&best);
         let dir = if last.2 > 0.0 { 1.0 } else { -1.0 };
-        let first_error = match (&search, self.newton_from(start, None)) {
+        let first_error = match (&search, self.newton_from(start, None, None)) {
             (_, Ok(mut q)) => {
                 q.evaluations += evaluations;
                 return Ok(q);
@@ -400,7 +436,7 @@ impl Model {
             return Err(first_error);
         }
         let (x, n) = pilot.through_folds((last.1, last.0), dir)?;
-        let mut q = self.newton_from(x, None)?;
+        let mut q = self.newton_from(x, None, None)?;
         q.evaluations += evaluations + n;
         Ok(q)
     }
@@ -464,11 +500,29 @@ impl Model {
     /// # Errors
     /// [`BinaryError::NotConverged`] (with both residuals); shot and rate errors.
     pub fn solve_near(&self, prev: &QuasiSteady) -> Result<QuasiSteady, BinaryError> {
-        in_pool(|| self.newton_from([prev.top[0].ln(), prev.top[1]], prev.jacobian))
+        // Within a trust region about the last state: the Newton step of a Jacobian near a
+        // fold is long, and may reach another state (another branch) instead of this one's.
+        let x0 = [prev.top[0].ln(), prev.top[1]];
+        let region = (
+            [x0[0] - WARM_REGION[0], x0[1] - WARM_REGION[1]],
+            [x0[0] + WARM_REGION[0], x0[1] + WARM_REGION[1]],
+        );
+        in_pool(|| self.newton_from(x0, prev.jacobian, Some(region)))
     }
 
-    fn newton_from(&self, x0: [f64; 2], jacobian: Option<[[f64; 2]; 2]>) -> Result<QuasiSteady, BinaryError> {
-        let cfg = self.newton_config();
+    fn newton_from(
+        &self,
+        x0: [f64; 2],
+        jacobian: Option<[[f64; 2]; 2]>,
+        region: Option<([f64; 2], [f64; 2])>,
+    ) -> Result<QuasiSteady, BinaryError> {
+        let mut cfg = self.newton_config();
+        if let Some((lo, hi)) = region {
+            for i in 0..2 {
+                cfg.lower[i] = cfg.lower[i].max(lo[i]);
+                cfg.upper[i] = cfg.upper[i].min(hi[i]);
+            }
+        }
         let sol = solve::newton::solve_warm(&Pair { model: self }, x0, jacobian, &cfg).map_err(|e| {
             let f = &self.scene().flow;
             match e {
@@ -506,7 +560,9 @@ impl Model {
             .iter()
             .map(|y| y[0].exp() + r3 * y[1].exp())
             .fold(0.0_f64, f64::max);
+        let f = self.scene().flow;
         Ok(QuasiSteady {
+            m_t: [f.m_ta, f.m_tb],
             nu_max,
             top: [w, phi],
             m_dot: [base.rates.species[0].mass_flux, base.rates.species[1].mass_flux],
