@@ -10,6 +10,8 @@
 //! - [`quasi`]: the quasi-steady state at two hold-ups: two unknowns at the free surface
 //!   matched to the energy balance at the mesh and to the hold-up of A; its profiles, flow
 //!   rates (7.41) and degree of segregation (7.46).
+//! - [`velocity`]: the mean velocities u_A, u_B of (7.25)–(7.26) from accurate derivatives
+//!   with respect to both hold-ups.
 //! - [`drain`]: sieving histories of (m_tA, m_tB) with error control (`solve::march`), the
 //!   times t* of either species and the moment ṁ_B overtakes ṁ_A.
 
@@ -18,9 +20,11 @@ pub mod error;
 pub mod model;
 pub mod quasi;
 pub mod scene;
+pub mod velocity;
 
 pub use drain::{DrainEnd, DrainHistory, HistoryPoint, HistoryStop, Overtaking};
 pub use error::BinaryError;
 pub use model::{BaseState, Model, Shot, SolverRecord, StopReason};
 pub use quasi::QuasiSteady;
 pub use scene::Scene;
+pub use velocity::VelocityProfile;

@@ -5,3 +5,4 @@ mod physics;
 mod scene;
 mod segregation;
 mod sieving;
+mod velocity;
