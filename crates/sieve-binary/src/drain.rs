@@ -140,6 +140,21 @@ type MarkFn = Box<dyn Fn(f64, &[f64; 2]) -> f64>;
 pub const MAX_T_STAR: usize = 100;
 
 impl Model {
+    /// The history of the scene's `[history]` table with its `[solver.march]` settings.
+    ///
+    /// # Errors
+    /// [`BinaryError::KeyChoice`] for a scene without `[history]` or without exactly one end;
+    /// as [`Self::drain`].
+    pub fn drain_scene(&self) -> Result<DrainHistory, BinaryError> {
+        let Some(h) = &self.scene().history else {
+            return Err(BinaryError::KeyChoice {
+                keys: "history",
+                reason: "the scene has no [history] table".into(),
+            });
+        };
+        self.drain(h.end()?, &h.t_star_a, &h.t_star_b, &self.scene().march_config())
+    }
+
     /// The sieving history from the scene's hold-ups to `end`, with the times t* at which the
     /// hold-up of A reaches each of `t_star_a` and that of B each of `t_star_b`, by
     /// `solve::march` with `cfg` (its rtol, atol control m_tA(t), m_tB(t)). A species that

@@ -8,6 +8,7 @@
 use boundary::spec::VibrationSpec;
 use serde::{Deserialize, Serialize};
 use solve::Preset;
+use solve::march::MarchConfig;
 
 use crate::BinaryError;
 
@@ -27,6 +28,67 @@ pub struct Scene {
     /// Solver settings.
     #[serde(default)]
     pub solver: SolverSettings,
+    /// A sieving history from the scene's hold-ups (absent: the quasi-steady state there).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub history: Option<HistorySettings>,
+}
+
+/// A sieving history d(m_tA, m_tB)/dt = −(ṁ_A, ṁ_B) (eq. (7.42), integrated with error
+/// control) from the scene's hold-ups to exactly one end: `m_end_a`, `m_end_b` or `t_end`;
+/// with the times t* at which each species reaches each of its `t_star` hold-ups.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HistorySettings {
+    /// End when the hold-up of A falls to this, in [1e-4, flow.m_ta).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub m_end_a: Option<f64>,
+    /// End when the hold-up of B falls to this, in [1e-4, flow.m_tb).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub m_end_b: Option<f64>,
+    /// End at this time, in √(σ_A/g), > 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub t_end: Option<f64>,
+    /// Hold-ups of A whose time is reported (at most 100), each in [1e-4, flow.m_ta).
+    #[serde(default)]
+    pub t_star_a: Vec<f64>,
+    /// Hold-ups of B whose time is reported (at most 100), each in [1e-4, flow.m_tb).
+    #[serde(default)]
+    pub t_star_b: Vec<f64>,
+}
+
+impl HistorySettings {
+    /// The end of the history.
+    ///
+    /// # Errors
+    /// [`BinaryError::KeyChoice`] unless exactly one of `history.m_end_a`, `history.m_end_b`,
+    /// `history.t_end` is given.
+    pub fn end(&self) -> Result<crate::DrainEnd, BinaryError> {
+        match (self.m_end_a, self.m_end_b, self.t_end) {
+            (Some(m), None, None) => Ok(crate::DrainEnd::HoldupA(m)),
+            (None, Some(m), None) => Ok(crate::DrainEnd::HoldupB(m)),
+            (None, None, Some(t)) => Ok(crate::DrainEnd::Time(t)),
+            _ => Err(BinaryError::KeyChoice {
+                keys: "history.m_end_a, history.m_end_b, history.t_end",
+                reason: "a history needs exactly one end: m_end_a, m_end_b or t_end".into(),
+            }),
+        }
+    }
+}
+
+/// Overrides of the time march of a history (`[solver.march]`); absent keys take the
+/// preset's values (`solve::march::MarchConfig::preset`).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MarchSettings {
+    /// Relative tolerance on m_tA(t), m_tB(t), [1e-12, 1e-2].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rtol: Option<f64>,
+    /// Absolute tolerance, [0, 1e-2].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub atol: Option<f64>,
+    /// Bound on the march's attempted steps, [1, 1000000].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_steps: Option<usize>,
 }
 
 /// The species: smooth inelastic spheres A and B (§7.1). Restitution between particles of
@@ -209,6 +271,9 @@ pub struct SolverSettings {
     /// [1e-10, 1e-2].
     #[serde(default = "default_check_tol")]
     pub check_tolerance: f64,
+    /// Overrides of the time march of a history.
+    #[serde(default)]
+    pub march: MarchSettings,
 }
 
 fn default_w_min() -> f64 {
@@ -234,6 +299,7 @@ impl Default for SolverSettings {
             ln_ratio_max: default_ratio_max(),
             scan_points: None,
             check_tolerance: default_check_tol(),
+            march: MarchSettings::default(),
         }
     }
 }
@@ -313,6 +379,42 @@ impl Scene {
                 "[1e-10, 1e-2]",
             ));
         }
+        let march = &s.march;
+        if let Some(r) = march.rtol
+            && !(r.is_finite() && (1e-12..=1e-2).contains(&r))
+        {
+            return Err(out_of_range("solver.march.rtol", r, "[1e-12, 1e-2]"));
+        }
+        if let Some(a) = march.atol
+            && !(a.is_finite() && (0.0..=1e-2).contains(&a))
+        {
+            return Err(out_of_range("solver.march.atol", a, "[0, 1e-2]"));
+        }
+        if let Some(n) = march.max_steps
+            && !(1..=1_000_000).contains(&n)
+        {
+            return Err(out_of_range("solver.march.max_steps", n as f64, "[1, 1000000]"));
+        }
+        if let Some(h) = &self.history {
+            h.end()?;
+        }
         Ok(())
+    }
+
+    /// The march settings of a history: the preset's with the `[solver.march]` overrides.
+    #[must_use]
+    pub fn march_config(&self) -> MarchConfig {
+        let m = &self.solver.march;
+        let mut cfg = MarchConfig::preset(self.solver.preset.solve());
+        if let Some(r) = m.rtol {
+            cfg.rtol = r;
+        }
+        if let Some(a) = m.atol {
+            cfg.atol = a;
+        }
+        if let Some(n) = m.max_steps {
+            cfg.max_steps = n;
+        }
+        cfg
     }
 }

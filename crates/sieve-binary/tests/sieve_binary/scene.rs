@@ -74,3 +74,23 @@ fn the_two_spacings_of_one_mesh_must_agree() {
         Err(BinaryError::KeyChoice { .. })
     ));
 }
+
+#[test]
+fn a_history_has_exactly_one_end() {
+    let two = format!("{BASE}[history]\nm_end_a = 0.5\nt_end = 100.0\n");
+    assert!(matches!(
+        Model::new(&parse(&two)),
+        Err(BinaryError::KeyChoice { keys, .. }) if keys.contains("history.m_end_a")
+    ));
+    let none = format!("{BASE}[history]\nt_star_a = [0.5]\n");
+    assert!(matches!(
+        Model::new(&parse(&none)),
+        Err(BinaryError::KeyChoice { .. })
+    ));
+    let one = format!("{BASE}[history]\nm_end_a = 0.5\nt_star_a = [0.8]\n[solver.march]\nrtol = 1e-5\n");
+    let s = parse(&one);
+    assert!(Model::new(&s).is_ok());
+    assert_eq!(s.march_config().rtol, 1e-5);
+    let bad = format!("{BASE}[solver.march]\nrtol = 1.0\n");
+    assert_eq!(key_of(&bad), Some("solver.march.rtol"));
+}
