@@ -32,6 +32,7 @@
 
 mod ch4;
 mod ch6;
+mod ch7;
 mod foundation;
 
 pub use crate::plot::PlotSpec;
@@ -232,6 +233,7 @@ pub fn registry() -> Vec<Figure> {
     let mut figures = foundation::figures();
     figures.extend(ch4::figures());
     figures.extend(ch6::figures());
+    figures.extend(ch7::figures());
     figures
 }
 

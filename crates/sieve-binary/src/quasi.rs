@@ -634,6 +634,31 @@ impl Model {
 }
 
 impl Model {
+    /// The profile point of `state` at height `y` above the mesh, on the dense trajectory;
+    /// `None` above the free surface (or for a non-finite `y`).
+    #[must_use]
+    pub fn profile_at(&self, state: &QuasiSteady, y: f64) -> Option<ProfilePoint> {
+        let z = state.base.depth - y;
+        if !(z >= 0.0 && y >= 0.0) {
+            return None;
+        }
+        let tr = &state.shot.trajectory;
+        let (s, st) = if y == 0.0 {
+            (*tr.xs.last()?, *tr.ys.last()?)
+        } else {
+            tr.where_component(3, z)?
+        };
+        let (na, nb) = (st[0].exp(), st[1].exp());
+        let c = self.closure().eval(na, nb).ok()?;
+        Some(ProfilePoint {
+            y,
+            nu_a: na,
+            nu_b: self.scene().material.r.powi(3) * nb,
+            w: (s.exp() / c.pressure_factor()).sqrt(),
+            q: st[2],
+        })
+    }
+
     /// The profiles of `state` at the stored points of its trajectory, from the mesh (Y = 0)
     /// up to the free surface.
     ///
