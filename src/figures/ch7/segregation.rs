@@ -18,13 +18,14 @@ fn dy(fidelity: Fidelity) -> f64 {
     }
 }
 
-/// A profile table of `cases` (label, scene parameters), with D, w_top and ν_max of each state
-/// in the parameters.
-#[allow(clippy::too_many_arguments, reason = "a table's parts")]
+/// One state of a profile figure: label, r, e_BB, Δ_A, vibration, (m_tA, m_tB).
+type Case<'a> = (&'a str, f64, f64, f64, StatisticalVibration, (f64, f64));
+
+/// A profile table of `cases`, with D, w_top and ν_max of each state in the parameters.
 fn profile_table(
     id: &'static str,
     title: &'static str,
-    cases: &[(&str, f64, f64, f64, StatisticalVibration, (f64, f64))],
+    cases: &[Case<'_>],
     columns: &[&'static str],
     mut parameters: Vec<(&'static str, String)>,
     fidelity: Fidelity,
