@@ -1,7 +1,8 @@
 //! What the command needs of an application: its scene type, how to validate, run, describe
 //! and sweep a scene, and how its errors name scene keys. `run`, `sweep` and `describe` are
 //! written once against [`Application`]; each application ([`crate::incline::Incline`],
-//! Chapter 4; [`crate::sieve::Sieve`], Chapter 6) implements it in its own module.
+//! Chapter 4; [`crate::sieve::Sieve`], Chapter 6; [`crate::sieve_binary::SieveBinary`],
+//! Chapter 7) implements it in its own module.
 //!
 //! # Which application a scene file is for
 //! A scene file names its application in the top-level key `application` (e.g.
@@ -20,7 +21,11 @@ pub const APPLICATION_KEY: &str = "application";
 pub const DEFAULT_APPLICATION: &str = crate::incline::Incline::NAME;
 
 /// The names of every application the command knows, in the order listed in messages.
-pub const APPLICATIONS: &[&str] = &[crate::incline::Incline::NAME, crate::sieve::Sieve::NAME];
+pub const APPLICATIONS: &[&str] = &[
+    crate::incline::Incline::NAME,
+    crate::sieve::Sieve::NAME,
+    crate::sieve_binary::SieveBinary::NAME,
+];
 
 /// How an application's error reads to the command: the scene key it names, and whether the
 /// scene is at fault (exit code 2) or the model has no solution or the solver failed (3).
@@ -328,6 +333,7 @@ pub fn with_application<V: AppVisitor>(name: &str, visitor: V) -> Result<V::Outp
     match name {
         crate::incline::Incline::NAME => Ok(visitor.visit::<crate::incline::Incline>()),
         crate::sieve::Sieve::NAME => Ok(visitor.visit::<crate::sieve::Sieve>()),
+        crate::sieve_binary::SieveBinary::NAME => Ok(visitor.visit::<crate::sieve_binary::SieveBinary>()),
         other => Err(CliError::BadValue {
             key: APPLICATION_KEY.into(),
             message: format!(

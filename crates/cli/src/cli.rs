@@ -11,7 +11,8 @@ use std::path::PathBuf;
 
 /// Granular flows at vibrating surfaces from TOML scenes; a scene names its application
 /// (`application = "incline"`: steady flows on vibrating bumpy beds and inclines, Chapter 4;
-/// `application = "sieve"`: draining of monosized beds through vibrating sieves, Chapter 6).
+/// `application = "sieve"`: draining of monosized beds through vibrating sieves, Chapter 6;
+/// `application = "sieve-binary"`: segregation and sieving of binary mixtures, Chapter 7).
 #[derive(Debug, Parser)]
 #[command(name = "granbc", version, about, after_help = help_text(HelpFor::Top))]
 pub struct Cli {
@@ -363,22 +364,27 @@ pub fn help_text(which: HelpFor) -> String {
             "granbc sweep examples/fig4_16_phase_180.toml --param flow.phi_deg --from 0 --to 10 --steps 21 --zero u_top,m_dot,u_bottom",
             "granbc describe examples/fig4_02_bed_holdup.toml",
             "granbc run examples/ch6/fig6_04_history_delta.toml --format json",
+            "granbc run examples/ch7/fig7_33_both_pass.toml",
         ],
         HelpFor::Run => vec![
             "granbc run examples/fig4_09_three_flows.toml",
             "granbc run examples/fig4_09_three_flows.toml --out out/fig4_09 --format json --plot",
             "granbc run examples/ch6/fig6_01_profiles.toml --out out/fig6_01 --plot",
             "granbc run examples/ch6/fig6_04_history_delta.toml --out out/fig6_04",
+            "granbc run examples/ch7/fig7_02_segregation_size.toml --out out/fig7_02 --plot",
+            "granbc run examples/ch7/fig7_06_sieving_history.toml --format json",
         ],
         HelpFor::Sweep => vec![
             "granbc sweep examples/fig4_16_phase_180.toml --param flow.phi_deg --from 0 --to 10 --steps 21 --zero u_top,m_dot,u_bottom",
             "granbc sweep examples/fig4_16_phase_180.toml --param flow.phi_deg --from 0 --to 10 --steps 41 --out out/fig4_16 --plot --plot-y m_dot,u_top,u_bottom",
             "granbc sweep examples/fig4_03_bed_normal_fraction.toml --param vibration.vn2 --from 0 --to 3 --steps 13 --complement vibration.vt2=3",
             "granbc sweep examples/ch6/fig6_04_history_delta.toml --param mesh.delta --from 1.05 --to 1.15 --steps 3",
+            "granbc sweep examples/ch7/fig7_02_segregation_size.toml --param material.r --from 1 --to 1.15 --steps 4",
         ],
         HelpFor::Describe => vec![
             "granbc describe examples/fig4_16_phase_180.toml",
             "granbc describe examples/ch6/fig6_01_profiles.toml",
+            "granbc describe examples/ch7/fig7_33_both_pass.toml",
         ],
         HelpFor::Optimize => vec![
             "granbc optimize examples/ch6/fig6_11_optimum_alpha.toml --param vibration.statistical.alpha",
@@ -413,7 +419,7 @@ pub fn help_text(which: HelpFor) -> String {
         );
     }
     s.push_str(
-        "\nExample scenes (one per figure family of Chapter 4, each with the command of its figure in its header comment) are in the folder examples/ of the repository, relative to the checkout; scenes for range and branch also in examples/range/; the sieve scenes of Chapter 6 (Figs 6.1-6.22) in examples/ch6/.\n",
+        "\nExample scenes (one per figure family of Chapter 4, each with the command of its figure in its header comment) are in the folder examples/ of the repository, relative to the checkout; scenes for range and branch also in examples/range/; the sieve scenes of Chapter 6 (Figs 6.1-6.22) in examples/ch6/; the binary-mixture scenes of Chapter 7 (Figs 7.2-7.33) in examples/ch7/.\n",
     );
     if which == HelpFor::Range {
         return s;
@@ -433,7 +439,9 @@ pub fn help_text(which: HelpFor) -> String {
     }
     if which == HelpFor::Branch {
         for name in crate::app::APPLICATIONS {
-            if let Ok(keys) = with_application(name, BranchKeysVisit) {
+            if let Ok(keys) = with_application(name, BranchKeysVisit)
+                && !keys.is_empty()
+            {
                 s.push_str(&format!(
                     "\nKeys `{name}` scenes can follow (--param): {}\n",
                     keys.join(", ")

@@ -5,7 +5,8 @@
 //! `sweep` and `describe` are written once against the [`app::Application`] trait; a scene
 //! file names its application in the top-level key `application` (absent: `incline`), and
 //! each application implements the trait in its own module ([`incline`]: Chapter 4;
-//! [`sieve`]: Chapter 6, monosized beds draining through vibrating sieves). The binary
+//! [`sieve`]: Chapter 6, monosized beds draining through vibrating sieves; [`sieve_binary`]:
+//! Chapter 7, binary mixtures segregating and draining through vibrating sieves). The binary
 //! `granbc` has six subcommands:
 //!
 //! - `granbc run SCENE.toml [--out DIR] [--format csv|json] [--plot]` — every steady flow of
@@ -79,6 +80,7 @@ pub mod range;
 pub mod report;
 pub mod scene_io;
 pub mod sieve;
+pub mod sieve_binary;
 pub mod sweep;
 
 pub use error::CliError;

@@ -114,7 +114,7 @@ pub struct Settings {
 }
 
 /// The name of an integrator in the settings JSON.
-fn method_name(c: &solve::ode::OdeConfig) -> &'static str {
+pub(crate) fn method_name(c: &solve::ode::OdeConfig) -> &'static str {
     match c.method {
         Method::DormandPrince { .. } => "dormand_prince",
         Method::Dop853 { .. } => "dop853",
@@ -123,7 +123,7 @@ fn method_name(c: &solve::ode::OdeConfig) -> &'static str {
 }
 
 /// The ODE tolerances of a Dormand–Prince configuration (0 for RK4, which the sieve does not use).
-fn tolerances(c: &solve::ode::OdeConfig) -> (f64, f64, usize) {
+pub(crate) fn tolerances(c: &solve::ode::OdeConfig) -> (f64, f64, usize) {
     match c.method {
         Method::DormandPrince {
             rtol,
@@ -659,7 +659,13 @@ pub fn run_scene(scene: &Scene) -> Result<RunReport, CliError> {
 }
 
 /// A plot of `ys` columns of `rows` against column 0.
-fn svg(title: &str, rows: &[Vec<f64>], x_label: &str, ys: &[(usize, String)], y_label: &str) -> String {
+pub(crate) fn svg(
+    title: &str,
+    rows: &[Vec<f64>],
+    x_label: &str,
+    ys: &[(usize, String)],
+    y_label: &str,
+) -> String {
     plot::render(
         title,
         rows,

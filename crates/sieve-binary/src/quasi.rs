@@ -343,18 +343,34 @@ impl Model {
                 Err(e @ BinaryError::NoQuasiSteadyState { .. }) => e,
                 Err(e) => return Err(e),
             };
+            let mut tried = vec![mixed];
             let mut d = 2.0;
             while d <= 2.0 * lim {
                 for phi in [mixed - d, mixed + d] {
-                    if phi.abs() <= lim
-                        && let Ok(v) = h(phi)
-                    {
-                        break 'first (phi, v);
+                    if phi.abs() <= lim {
+                        tried.push(phi);
+                        if let Ok(v) = h(phi) {
+                            break 'first (phi, v);
+                        }
                     }
                 }
                 d *= 2.0;
             }
-            return Err(first_error);
+            let BinaryError::NoQuasiSteadyState { reason, .. } = first_error else {
+                return Err(first_error);
+            };
+            let list = tried
+                .iter()
+                .map(|p| format!("{p:.3}"))
+                .collect::<Vec<_>>()
+                .join(", ");
+            return Err(BinaryError::NoQuasiSteadyState {
+                m_ta: f.m_ta,
+                m_tb: f.m_tb,
+                reason: format!(
+                    "the energy balance at the mesh (7.34) has no root in w_top at any of the free-surface compositions ln(nu_B/nu_A) = {list} (at the well-mixed one: {reason}) (a strongly heated bed's base can run away hot first: the conductivity (7.20) is collisional only)"
+                ),
+            });
         };
         let search: Result<f64, BinaryError> = 'search: {
             let (mut a, mut ha) = (phi0, h0);

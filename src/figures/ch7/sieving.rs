@@ -19,6 +19,9 @@ const M0: (f64, f64) = (3.0, 3.0);
 const M_END: f64 = 0.1;
 /// The t* levels of A (Fig 7.10), then the end.
 const T_STAR_AT: [f64; 5] = [2.5, 2.0, 1.5, 1.0, 0.5];
+/// Significant digits of a history's table: the march controls m(t) to rtol 1e-6, so times
+/// and hold-ups are good to about five digits (a sixth would flip with the solver's noise).
+const HISTORY_DIGITS: usize = 5;
 
 fn march(fidelity: Fidelity) -> MarchConfig {
     let mut c = MarchConfig::preset(Preset::Default);
@@ -207,7 +210,7 @@ pub(super) fn fig7_9(fidelity: Fidelity) -> Result<Table, FigureError> {
         parameters,
         columns: FIG7_9_COLUMNS.to_vec(),
         rows,
-        significant_digits: DIGITS,
+        significant_digits: HISTORY_DIGITS,
         zero_floor: ZERO_FLOOR,
         plot: line_plot(
             &[(1, "Delta_A = 1.05"), (2, "Delta_A = 1.1"), (3, "Delta_A = 1.15")],
@@ -283,7 +286,7 @@ pub(super) fn fig7_10(fidelity: Fidelity) -> Result<Table, FigureError> {
         parameters,
         columns: FIG7_10_COLUMNS.to_vec(),
         rows,
-        significant_digits: DIGITS,
+        significant_digits: HISTORY_DIGITS,
         zero_floor: ZERO_FLOOR,
         plot: Some(crate::plot::PlotSpec {
             x: 0,
@@ -357,7 +360,7 @@ pub(super) fn fig7_33(fidelity: Fidelity) -> Result<Table, FigureError> {
         parameters,
         columns: FIG7_33_COLUMNS.to_vec(),
         rows,
-        significant_digits: DIGITS,
+        significant_digits: HISTORY_DIGITS,
         zero_floor: ZERO_FLOOR,
         plot: line_plot(&[(3, "m_dot_A"), (4, "m_dot_B")], "t", "m_dot"),
     })

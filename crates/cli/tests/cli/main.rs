@@ -12,6 +12,7 @@ mod help;
 mod plots;
 mod range_edges;
 mod sieve;
+mod sieve_binary;
 mod sweep;
 mod sweep_outputs;
 mod toy;
