@@ -110,7 +110,7 @@ struct Drain<'a> {
 
 impl Drain<'_> {
     fn state(&self, m: &[f64; 2], warm: Option<&QuasiSteady>) -> Result<QuasiSteady, BinaryError> {
-        let at = self.model.with_holdups(m[0], m[1])?;
+        let at = self.model.with_holdups_in_history(m[0], m[1])?;
         match warm {
             Some(w) => at.solve_near(w).or_else(|_| at.solve()),
             None => at.solve(),

@@ -194,6 +194,8 @@ pub struct SolverRecord {
     pub w_range: (f64, f64),
     /// The largest |φ| at the free surface searched.
     pub ln_ratio_max: f64,
+    /// tr B/(gσ_A), the vibration's scale of temperature (0: no vibration).
+    pub trace_b: f64,
     /// Largest relative residual of hydrostatics and of the hold-ups of an accepted state.
     pub check_tolerance: f64,
 }
@@ -262,6 +264,7 @@ impl Model {
                 scan_ode,
                 w_range: (s.w_top_min, s.w_top_max),
                 ln_ratio_max: s.ln_ratio_max,
+                trace_b,
                 check_tolerance: s.check_tolerance,
             },
         })
@@ -285,6 +288,28 @@ impl Model {
         scene.flow.m_ta = m_ta;
         scene.flow.m_tb = m_tb;
         scene.validate()?;
+        Ok(Model {
+            scene,
+            ..self.clone()
+        })
+    }
+
+    /// The same model at hold-ups a history passes on its way to its end: any positive, finite
+    /// hold-ups, below the scene's range too (the march's trial stages overshoot an end level
+    /// of 1e-4 by a fraction of a step).
+    pub(crate) fn with_holdups_in_history(&self, m_ta: f64, m_tb: f64) -> Result<Self, BinaryError> {
+        for (key, v) in [("flow.m_ta", m_ta), ("flow.m_tb", m_tb)] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(BinaryError::OutOfRange {
+                    key,
+                    value: v,
+                    range: "(0, 100] along a history",
+                });
+            }
+        }
+        let mut scene = self.scene.clone();
+        scene.flow.m_ta = m_ta;
+        scene.flow.m_tb = m_tb;
         Ok(Model {
             scene,
             ..self.clone()

@@ -263,13 +263,21 @@ impl Model {
         }
         let roots = shooting::all_roots(&p, cfg, |found| Ok((found.x, found.shot.1, found.evaluations)))
             .map_err(BinaryError::from)?;
+        let evaluable = roots.samples.iter().filter(|p| p.1.is_some()).count();
+        let (n, first_error) = (roots.samples.len(), roots.first_error);
         let Some(first) = roots.accepted.into_iter().next() else {
             let f = &self.scene().flow;
+            let why = match first_error {
+                Some(e) if evaluable < n => format!(
+                    "; {evaluable} of {n} scan points could be integrated to the hold-ups, the first that could not: {e}"
+                ),
+                _ => String::new(),
+            };
             return Err(BinaryError::NoQuasiSteadyState {
                 m_ta: f.m_ta,
                 m_tb: f.m_tb,
                 reason: format!(
-                    "at ln(nu_B/nu_A) = {phi} at the free surface, the energy balance at the mesh (7.34) has no root for w_top in [{:e}, {:e}] (solver.w_top_min, solver.w_top_max)",
+                    "at ln(nu_B/nu_A) = {phi} at the free surface, the energy balance at the mesh (7.34) has no root for w_top in [{:e}, {:e}] (solver.w_top_min, solver.w_top_max){why}",
                     cfg.range.0, cfg.range.1
                 ),
             });
@@ -288,6 +296,16 @@ impl Model {
     }
 
     fn solve_cold(&self) -> Result<QuasiSteady, BinaryError> {
+        // Elastic particles on an elastic mesh dissipate nothing: the energy the vibration
+        // supplies has nowhere to go, and there is no steady state.
+        let f = self.scene().flow;
+        if self.scene().material.restitutions().iter().all(|&e| e == 1.0) && self.record().trace_b > 0.0 {
+            return Err(BinaryError::NoQuasiSteadyState {
+                m_ta: f.m_ta,
+                m_tb: f.m_tb,
+                reason: "every restitution (material.e_aa, e_bb, e_ab, e_aw, e_bw) is 1: nothing dissipates the energy the vibrating mesh supplies".into(),
+            });
+        }
         // The search in φ runs on pilot shots; the Newton iteration then corrects the pair at
         // full tolerance (a few iterations: the pilot is ~PILOT_RTOL and PILOT_PHI_TOL off).
         let pilot = if self.record().rtol < PILOT_RTOL {
@@ -296,7 +314,6 @@ impl Model {
             self.clone()
         };
         let cfg = pilot.shooting_config()?;
-        let f = self.scene().flow;
         let lim = self.record().ln_ratio_max;
         let mut evaluations = 0;
         // (φ, ln w_top, h) of the inner roots so far: the w_top of a new φ is extrapolated from

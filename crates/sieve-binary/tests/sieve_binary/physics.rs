@@ -113,3 +113,48 @@ fn strong_vibration_fails_with_a_reason_not_a_nan() {
         Err(e) => panic!("unexpected error {e}"),
     }
 }
+
+#[test]
+fn extremes_converge_or_fail_with_a_reason() {
+    // Δ_A → 1⁺: ṁ_A → 0 smoothly.
+    let rate = |d: f64| solve(&scene(1.222, 0.95, d, (3.0, 3.0), 1.0, None)).1.m_dot[0];
+    let (r1, r2) = (rate(1.001), rate(1.01));
+    assert!(
+        r1 > 0.0 && r1 < 0.1 * r2,
+        "m_dot_A at Delta_A = 1.001: {r1}, at 1.01: {r2}"
+    );
+    // r → 1: nearly identical species barely segregate.
+    let (_, q) = solve(&scene(1.0001, 0.95, 0.72, (1.5, 1.5), 1.0, None));
+    assert!(q.segregation < 1e-3, "D = {}", q.segregation);
+    // One species nearly absent.
+    for m in [(1.5, 1e-4), (1e-4, 1.5)] {
+        let (_, q) = solve(&scene(1.15, 0.95, 0.72, m, 1.0, None));
+        assert!(q.segregation.is_finite() && q.top.iter().all(|v| v.is_finite()));
+    }
+    // Weak vibration: a cold, strongly segregated bed.
+    let (_, q) = solve(&scene(1.15, 0.95, 0.72, (1.5, 1.5), 0.05, None));
+    assert!(
+        q.segregation > 0.5 && q.segregation <= 1.0,
+        "D = {}",
+        q.segregation
+    );
+    // Elastic particles on an elastic mesh dissipate nothing: no state, and the error says so.
+    let mut sc = scene(1.15, 1.0, 0.72, (1.5, 1.5), 1.0, None);
+    sc.material.e_aa = 1.0;
+    match Model::new(&sc).unwrap().solve() {
+        Err(BinaryError::NoQuasiSteadyState { reason, .. }) => {
+            assert!(reason.contains("dissipates"), "{reason}")
+        }
+        other => panic!("{other:?}"),
+    }
+    // … but on a dissipative mesh they have one.
+    sc.material.e_aw = Some(0.9);
+    sc.material.e_bw = Some(0.9);
+    assert!(Model::new(&sc).unwrap().solve().is_ok());
+    // A deep bed packs (ν = 0.9) from every free surface: no state, and the error says why.
+    let m = Model::new(&scene(1.15, 0.95, 0.72, (10.0, 10.0), 1.0, None)).unwrap();
+    match m.solve() {
+        Err(BinaryError::NoQuasiSteadyState { reason, .. }) => assert!(reason.contains("packed"), "{reason}"),
+        other => panic!("{other:?}"),
+    }
+}

@@ -156,3 +156,15 @@ fn histories_refuse_what_cannot_drain() {
         })
     ));
 }
+
+#[test]
+fn a_history_reaches_the_smallest_end_hold_up() {
+    // The march's trial stages overshoot an end at the scene's floor m_tA = 1e-4: the history
+    // still ends there, with its t*.
+    let model = Model::new(&fig7_8(0.5, 3.0)).unwrap();
+    let cfg = MarchConfig::preset(Preset::Default);
+    let h = model.drain(DrainEnd::HoldupA(1e-4), &[], &[], &cfg).unwrap();
+    assert_eq!(h.stop, HistoryStop::Reached, "{:?}", h.stop);
+    let last = h.points.last().unwrap();
+    assert!((last.m_t[0] - 1e-4).abs() < 1e-12 && last.m_dot[0] > 0.0);
+}
