@@ -40,6 +40,9 @@ const PILOT_PHI_TOL: f64 = 1e-4;
 const WARM_REGION: [f64; 2] = [0.2, 1.0];
 /// Halvings of a step in φ that leaves the branch of states.
 const MAX_HALVINGS: usize = 6;
+/// The first offset of a continued inner root, relative to the extrapolated w_top (about the
+/// extrapolation's error in the composition's steps).
+const CONTINUED_OFFSET: f64 = 1e-2;
 /// A root of the inner problem continues the branch when its w_top is within this log-factor
 /// of the extrapolated one.
 const BRANCH_JUMP: f64 = 0.4;
@@ -243,6 +246,14 @@ impl Model {
                     (f.m_tb / f.m_ta).ln()
                 ),
             };
+            // First the ladder's rounds from the extrapolated w_top inside a trust region (no
+            // bracket search: 2–4 shots), then the outward bracket search from it.
+            let (a, b) = cfg.range;
+            let w = w.clamp(a, b);
+            let trust = ((w * (-BRANCH_JUMP).exp()).max(a), (w * BRANCH_JUMP.exp()).min(b));
+            if let Ok(found) = shooting::root_continued(&p, w, CONTINUED_OFFSET * w, trust, cfg) {
+                return Ok((found.x, found.shot.1, found.evaluations));
+            }
             return match shooting::root_near(&p, w, cfg) {
                 Ok(found) if (found.x / w).ln().abs() <= BRANCH_JUMP => {
                     Ok((found.x, found.shot.1, found.evaluations))

@@ -1,20 +1,31 @@
 //! Chapter 7 figures of binary mixtures, by meaning: [`segregation`] (Figs 7.2–7.5: profiles
-//! and the degree of segregation at an impenetrable mesh) and [`sieving`] (the flows through
-//! a sieve that passes one or both species: flow rates against the hold-up, histories, the
-//! times t*). This module holds the chapter's list and what they share: scenes, solves on a
-//! height grid, histories, the table helpers.
+//! and the degree of segregation at an impenetrable mesh) and the flows through a sieve that
+//! passes one or both species (§7.5): [`sieving`] (Figs 7.8–7.12 and 7.33: the spacings and
+//! both species passing), [`draining`] (Figs 7.6, 7.7: profiles and velocities along one
+//! history), [`vibration`](mod@vibration) (Figs 7.13–7.22: the vibrational energy and its direction) and
+//! [`mixture`] (Figs 7.23–7.32: the hold-up of the large species and the size ratio). What the
+//! sieving figures share is in [`family`] (the sieve, rate curves, histories, a family of scenes
+//! and its five tables) and [`shape`] (what their checks read off a table). This module holds
+//! the chapter's list and what every figure shares: scenes, solves on a height grid, the table
+//! helpers.
 //!
 //! Every state comes from `sieve_binary` (each accepted with both residuals — the energy
 //! balance at the mesh (7.34) and the hold-up of A (7.24) — within the check tolerance,
 //! `Model::solve`); each figure records the largest residual of its states and the number of
-//! quasi-steady solves it spent. Each figure is [`Compute::ByFidelity`]: [`Fidelity::Quick`]
-//! uses fewer points, [`Fidelity::Full`] the committed grids.
+//! quasi-steady solves it spent. Each figure is [`Compute::ByFidelity`]:
+//! [`Fidelity::Quick`](super::Fidelity::Quick) uses fewer points,
+//! [`Fidelity::Full`](super::Fidelity::Full) the committed grids.
 
 // `!(x <= bound)` is deliberate throughout: a NaN must fail a check, which `x > bound` would not.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+mod draining;
+mod family;
+mod mixture;
 mod segregation;
+mod shape;
 mod sieving;
+mod vibration;
 
 use super::{Compute, Figure, FigureError, PlotSpec, Table};
 use boundary::spec::{StatisticalVibration, VibrationSpec};
@@ -82,6 +93,33 @@ pub(super) fn figures() -> Vec<Figure> {
             segregation::check_fig7_5c,
         ),
         fig(
+            "fig7_6",
+            "Figure 7.6: The profiles of solid fraction nu_A and nu_B for the individual species, \
+             the mixture temperature w, and the mixture solid fraction nu = nu_A + nu_B for mass \
+             hold-up m_tA = 0.1, 0.5, 1, 1.5, 2, 2.5, 3 when Delta_A = 1.1, r = 1.222, alpha = \
+             1.5, V_n^2 = V_t^2 = V_tau^2 = 1, m_tB = 3, and e_AA = e_BB = 0.95. Ours: the \
+             quasi-steady states along the history, each solved warm from the last; the plot shows \
+             nu_A and nu_B against Y (w and nu in the table).",
+            draining::fig7_6,
+            draining::check_fig7_6,
+        ),
+        fig(
+            "fig7_7",
+            "Figure 7.7: The profiles of mean velocities u_A and u_B for mass hold-up m_tA = 0.1, \
+             0.5, 1, 1.5, 2, 2.5, 3 when Delta_A = 1.1, r = 1.222, alpha = 1.5, V_n^2 = V_t^2 = \
+             V_tau^2 = 1, m_tB = 3, and e_AA = e_BB = 0.95. Ours: u_A, u_B of (7.25)-(7.26) at the \
+             states of Fig 7.6, left out where the species' nu < 1e-6 (nu_A, nu_B in the table). \
+             NOT reproduced: the text has A moving down everywhere once m_tA has fallen to 1.5, \
+             and B down at all locations at all times. Ours: A moves down wherever nu_A > 0.01 at \
+             m_tA = 1.5 and 0.1, but at m_tA = 1 and 0.5 it rises at Y = 10.9-11.2 and 11.0-11.2 \
+             (nu_A up to 0.035, 0.021); B moves down wherever it is present for m_tA >= 2, but up \
+             above Y = 11.2 at m_tA = 1.5 (nu_B < 1.2e-4 there), above Y = 9.8 at m_tA = 1 (nu_B \
+             up to 0.15), 7.6 at 0.5 and 3.5 at 0.1 (nu_B up to 0.37): the draining bed heats and \
+             grows taller (depth 12.4, 12.6, 13.1, 14.0, 14.9 at m_tA = 3, 1.5, 1, 0.5, 0.1).",
+            draining::fig7_7,
+            draining::check_fig7_7,
+        ),
+        fig(
             "fig7_8",
             "Figure 7.8: The variation of mass flow rate m_dot_A with mass hold-up m_tA for spacing Delta_A = \
              1.05, 1.1, 1.15 when r = 1.222, alpha = 1, V_n^2 = V_t^2 = V_tau^2 = 1, m_tB = 3, and e_AA = \
@@ -105,6 +143,234 @@ pub(super) fn figures() -> Vec<Figure> {
              = 1, m_tB = 3, and e_AA = e_BB = 0.95; from m_tA = 3.",
             sieving::fig7_10,
             sieving::check_fig7_10,
+        ),
+        fig(
+            "fig7_11",
+            "Figure 7.11: The profiles of solid fraction nu_A and nu_B for the individual species, \
+             the mixture temperature w, and the mixture solid fraction nu = nu_A + nu_B for \
+             spacing Delta_A = 1.05, 1.1, 1.15 when r = 1.222, alpha = 1, V_n^2 = V_t^2 = V_tau^2 \
+             = 1, m_tA = m_tB = 3, and e_AA = e_BB = 0.95. Ours: the plot shows nu_A and nu_B \
+             against Y (w and nu in the table).",
+            sieving::fig7_11,
+            sieving::check_fig7_11,
+        ),
+        fig(
+            "fig7_12",
+            "Figure 7.12: The profiles of mean velocities u_A and u_B for spacing Delta_A = 1.05, \
+             1.1, 1.15 when r = 1.222, alpha = 1, V_n^2 = V_t^2 = V_tau^2 = 1, m_tA = m_tB = 3, \
+             and e_AA = e_BB = 0.95. Ours: u_A, u_B of (7.25)-(7.26), left out where the species' \
+             nu < 1e-6.",
+            sieving::fig7_12,
+            sieving::check_fig7_12,
+        ),
+        fig(
+            "fig7_13",
+            "Figure 7.13: The variation of mass flow rate m_dot_A with mass hold-up m_tA for \
+             vibrational energy alpha = 0.5, 1, 1.5, 2, 3 when r = 1.222, V_n^2 = V_t^2 = V_tau^2 \
+             = 1, m_tB = 3, and e_AA = e_BB = 0.95. Ours: Delta_A = 1.1 (the section's sieve; not \
+             in the caption); D of each state in the table. NOT reproduced: at m_tA = 3 m_dot_A \
+             rises with alpha only up to alpha = 1.5 (1.84e-3, 2.44e-3, 2.57e-3 at alpha = 0.5, 1, \
+             1.5) and falls beyond (2.45e-3 at 2, 1.94e-3 at 3); at low hold-ups it falls with \
+             alpha across all five alpha only for 0.4 <= m_tA <= 1.2: below, alpha = 0.5 flows \
+             slower than alpha = 1 (7.37e-5 against 7.86e-5 at m_tA = 0.1).",
+            vibration::fig7_13,
+            vibration::check_fig7_13,
+        ),
+        fig(
+            "fig7_14",
+            "Figure 7.14: The variations of mass hold-up m_tA and mass flow rate m_dot_A with time \
+             t for vibrational energy alpha = 0.5, 1, 1.5, 2, 3 when r = 1.222, V_n^2 = V_t^2 = \
+             V_tau^2 = 1, m_tB = 3, and e_AA = e_BB = 0.95. Ours: Delta_A = 1.1; histories from \
+             m_tA = 3 integrated with error control (solve::march); every alpha has states along \
+             its whole history; the plot shows m_tA against t.",
+            vibration::fig7_14,
+            vibration::check_fig7_14,
+        ),
+        fig(
+            "fig7_15",
+            "Figure 7.15: the variation of time t* to reach a prescribed value of m_tA with \
+             vibrational energy alpha for mass hold-up m_tA = 0.1, 0.5, 1, 1.5, 2, 2.5 when r = \
+             1.222, V_n^2 = V_t^2 = V_tau^2 = 1, m_tB = 3, and e_AA = e_BB = 0.95. Ours: Delta_A = \
+             1.1, from m_tA = 3, alpha = 0.5, 0.75, ..., 3. Not reproduced: that the decrease of \
+             t* at low alpha is 'more substantial as the final value of m_tA decreases': from \
+             alpha = 0.5 to 0.75 t* falls by 46, 90, 129, 140, 117, 192 at m_tA = 2.5, 2, 1.5, 1, \
+             0.5, 0.1 (by 17 % to 5 %, less as the level falls). The optimum alpha: 1.5 (m_tA = \
+             2.5), 1.25 (2, 1.5), 1 (1, 0.5), 0.75 (0.1).",
+            vibration::fig7_15,
+            vibration::check_fig7_15,
+        ),
+        fig(
+            "fig7_16",
+            "Figure 7.16: The profiles of solid fraction nu_A and nu_B for the individual species, \
+             the mixture temperature w, and the mixture solid fraction nu = nu_A + nu_B for \
+             vibrational energy alpha = 0.5, 1, 1.5, 2, 3 when r = 1.222, V_n^2 = V_t^2 = V_tau^2 \
+             = 1, m_tA = m_tB = 3, and e_AA = e_BB = 0.95. Ours: Delta_A = 1.1; the plot shows \
+             nu_A and nu_B against Y.",
+            vibration::fig7_16,
+            vibration::check_fig7_16,
+        ),
+        fig(
+            "fig7_17",
+            "Figure 7.17: The profiles of mean velocities u_A and u_B for vibrational energy alpha \
+             = 0.5, 1, 1.5, 2, 3 when V_n^2 = V_t^2 = 1, m_tA = m_tB = 3, r = 1.222, and e_AA = \
+             e_BB = 0.95. Ours: Delta_A = 1.1, V_tau^2 = 1; u_A, u_B left out where the species' \
+             nu < 1e-6. Not reproduced: increasing alpha makes the flows 'faster' for A at the \
+             mesh (u_A = -3.8e-3 to -2.9e-2), but B's largest downward speed rises only to alpha = \
+             2 (6.0e-3, 1.73e-2, 2.03e-2, 2.06e-2) and falls at alpha = 3 (1.73e-2), and A's \
+             upward band nearly vanishes at alpha = 0.5 (u_A = 1.1e-5 > 0 at one height, Y = 5.7).",
+            vibration::fig7_17,
+            vibration::check_fig7_17,
+        ),
+        fig(
+            "fig7_18",
+            "Figure 7.18: The variation of mass flow rate m_dot_A with mass hold-up m_tA for \
+             degree of normal vibration V_n^2 = 0, 1, 2, 3 when r = 1.222, alpha = 1, V_tau^2 = 0, \
+             m_tB = 3, and e_AA = e_BB = 0.95. Ours: Delta_A = 1.1, V_t^2 = 3 - V_n^2; D of each \
+             state in the table. Partly reproduced: at m_tA = 0.1 m_dot_A = 7.15e-5, 7.86e-5, \
+             7.43e-5, 6.88e-5 for V_n^2 = 0, 1, 2, 3: more normal vibration lowers it from V_n^2 = \
+             1 on, but purely tangential vibration is below V_n^2 = 1; over all four V_n^2 the \
+             rate falls monotonically only at m_tA = 0.7-0.8.",
+            vibration::fig7_18,
+            vibration::check_fig7_18,
+        ),
+        fig(
+            "fig7_19",
+            "Figure 7.19: The variations of mass hold-up m_tA and mass flow rate m_dot_A with time \
+             t for degree of normal vibration V_n^2 = 0, 1, 2, 3 when r = 1.222, alpha = 1, \
+             V_tau^2 = 0, m_tB = 3, and e_AA = e_BB = 0.95. Ours: Delta_A = 1.1, V_t^2 = 3 - \
+             V_n^2; the plot shows m_tA against t.",
+            vibration::fig7_19,
+            vibration::check_fig7_19,
+        ),
+        fig(
+            "fig7_20",
+            "Figure 7.20: the variation of time t* to reach a prescribed value of m_tA with degree \
+             of normal vibration V_n^2 for mass hold-up m_tA = 0.1, 0.5, 1, 1.5, 2, 2.5 when r = \
+             1.222, alpha = 1, V_tau^2 = 0, m_tB = 3, and e_AA = e_BB = 0.95. Ours: Delta_A = 1.1, \
+             V_t^2 = 3 - V_n^2, V_n^2 = 0, 0.5, ..., 3. The least t* is inside the V_n^2 range at \
+             m_tA = 1.5, 1, 0.5 and 0.1 (at V_n^2 = 2.5, 2, 1, 1) but at V_n^2 = 3 for m_tA = 2.5 \
+             and 2; the slowest V_n^2 takes 1.33, 1.30, 1.25, 1.17, 1.10, 1.10 times the fastest's \
+             time at m_tA = 2.5, ..., 0.1.",
+            vibration::fig7_20,
+            vibration::check_fig7_20,
+        ),
+        fig(
+            "fig7_21",
+            "Figure 7.21: The profiles of solid fraction nu_A and nu_B for the individual species, \
+             the mixture temperature w, and the mixture solid fraction nu = nu_A + nu_B for degree \
+             of normal vibration V_n^2 = 0, 1, 2, 3 when r = 1.222, alpha = 1, V_tau^2 = 0, m_tA = \
+             m_tB = 3, and e_AA = e_BB = 0.95. Ours: Delta_A = 1.1, V_t^2 = 3 - V_n^2; the plot \
+             shows nu_A and nu_B against Y.",
+            vibration::fig7_21,
+            vibration::check_fig7_21,
+        ),
+        fig(
+            "fig7_22",
+            "Figure 7.22: The profiles of mean velocities u_A and u_B for degree of normal \
+             vibration V_n^2 = 0, 1, 2, 3 when r = 1.222, alpha = 1, V_tau^2 = 0, m_tA = m_tB = 3, \
+             and e_AA = e_BB = 0.95. Ours: Delta_A = 1.1, V_t^2 = 3 - V_n^2; u_A, u_B left out \
+             where the species' nu < 1e-6.",
+            vibration::fig7_22,
+            vibration::check_fig7_22,
+        ),
+        fig(
+            "fig7_23",
+            "Figure 7.23: The variation of mass flow rate m_dot_A with mass hold-up m_tA for mass \
+             hold-up m_tB = 2, 3, 4 when Delta_A = 1.1, r = 1.222, alpha = 1, V_n^2 = V_t^2 = \
+             V_tau^2 = 1, and e_AA = e_BB = 0.95. Ours: D of each state in the table. D rises with \
+             m_tB at m_tA = 3 (0.704, 0.858, 0.942) but not at m_tA <= 0.2 (0.222, 0.218, 0.287 at \
+             m_tA = 0.1).",
+            mixture::fig7_23,
+            mixture::check_fig7_23,
+        ),
+        fig(
+            "fig7_24",
+            "Figure 7.24: The variations of hold-up m_tA and mass flow rate m_dot_A with time t \
+             for mass hold-up m_tB = 2, 3, 4 when Delta_A = 1.1, r = 1.222, alpha = 1, V_n^2 = \
+             V_t^2 = V_tau^2 = 1, and e_AA = e_BB = 0.95. Ours: the plot shows m_tA against t \
+             (m_dot_A in the table).",
+            mixture::fig7_24,
+            mixture::check_fig7_24,
+        ),
+        fig(
+            "fig7_25",
+            "Figure 7.25: The variation of time t* to reach a prescribed value of m_tA with mass \
+             hold-up m_tB for mass hold-up m_tA = 0.1, 0.5, 1, 1.5, 2, 2.5 when Delta_A = 1.1, r = \
+             1.222, alpha = 1, V_n^2 = V_t^2 = V_tau^2 = 1, and e_AA = e_BB = 0.95. Ours: from \
+             m_tA = 3, m_tB = 2, 2.5, 3, 3.5, 4.",
+            mixture::fig7_25,
+            mixture::check_fig7_25,
+        ),
+        fig(
+            "fig7_26",
+            "Figure 7.26: The profiles of solid fraction nu_A and nu_B for the individual species, \
+             the mixture temperature w, and the mixture solid fraction nu = nu_A + nu_B for mass \
+             hold-up m_tB = 2, 3, 4 when Delta_A = 1.1, r = 1.222, alpha = 1, V_n^2 = V_t^2 = \
+             V_tau^2 = 1, m_tA = 3, and e_AA = e_BB = 0.95. Ours: the plot shows nu_A and nu_B \
+             against Y.",
+            mixture::fig7_26,
+            mixture::check_fig7_26,
+        ),
+        fig(
+            "fig7_27",
+            "Figure 7.27: The profiles of u_A and u_B for mass hold-up m_tB = 2, 3, 4 when Delta_A \
+             = 1.1, r = 1.222, alpha = 1, V_n^2 = V_t^2 = V_tau^2 = 1, m_tA = 3, and e_AA = e_BB = \
+             0.95. Ours: u_A, u_B left out where the species' nu < 1e-6. At m_tB = 2 A moves down \
+             everywhere: no upward band (its bed has no region of B alone).",
+            mixture::fig7_27,
+            mixture::check_fig7_27,
+        ),
+        fig(
+            "fig7_28",
+            "Figure 7.28: The variation of mass flow m_dot_A with mass hold-up m_tA for size ratio \
+             r = 1.15, 1.2, 1.3 when Delta_A = 1.1, m_tB = 3, alpha = 1, V_n^2 = V_t^2 = V_tau^2 = \
+             1, and e_AA = e_BB = 0.95. Ours: D of each state in the table. NOT reproduced: \
+             m_dot_A rises with r for 0.6 <= m_tA <= 3, but at m_tA <= 0.5 r = 1.3 flows slower \
+             than r = 1.2 (4.79e-4 against 4.86e-4 at m_tA = 0.5; 8.15e-5, 8.01e-5, 7.14e-5 for r \
+             = 1.15, 1.2, 1.3 at 0.1). At m_tA = 3 the rates agree to 0.03 %; D rises with r at \
+             every m_tA.",
+            mixture::fig7_28,
+            mixture::check_fig7_28,
+        ),
+        fig(
+            "fig7_29",
+            "Figure 7.29: The variations of mass hold-up m_tA and mass flow rate m_dot_A with time \
+             t for size ratio r = 1.15, 1.2, 1.3 when Delta_A = 1.1, m_tB = 3, alpha = 1, V_n^2 = \
+             V_t^2 = V_tau^2 = 1, and e_AA = e_BB = 0.95. Ours: the plot shows m_tA against t.",
+            mixture::fig7_29,
+            mixture::check_fig7_29,
+        ),
+        fig(
+            "fig7_30",
+            "Figure 7.30: The variation of time t* to reach a prescribed value of m_tA with size \
+             ratio r for mass hold-up m_tA = 0.1, 0.5, 1, 1.5, 2, 2.5 when Delta_A = 1.1, m_tB = \
+             3, alpha = 1, V_n^2 = V_t^2 = V_tau^2 = 1, and e_AA = e_BB = 0.95. Ours: from m_tA = \
+             3, r = 1.15, 1.175, ..., 1.3. Over r = 1.15-1.3 t* falls by 0.17 %, 1.1 %, 4.2 %, 8.9 \
+             %, 9.3 % at m_tA = 2.5, 2, 1.5, 1, 0.5 (whether 9 % is 'only very slightly' is a \
+             reading); NOT reproduced at m_tA = 0.1: t* is least near r = 1.225 (3505.6) and \
+             3605.0, 3601.6 at r = 1.15, 1.3.",
+            mixture::fig7_30,
+            mixture::check_fig7_30,
+        ),
+        fig(
+            "fig7_31",
+            "Figure 7.31: The profiles of solid fraction nu_A and nu_B for the individual species, \
+             the mixture temperature w, and the mixture solid fraction nu = nu_A + nu_B for size \
+             ratio r = 1.15, 1.2, 1.3 when Delta_A = 1.1, r = 1.222, alpha = 1, V_n^2 = V_t^2 = \
+             V_tau^2 = 1, m_tB = m_tA = 3, and e_AA = e_BB = 0.95. Ours: r = 1.15, 1.2, 1.3 (the \
+             caption also names r = 1.222, the other figures' value); the plot shows nu_A and nu_B \
+             against Y.",
+            mixture::fig7_31,
+            mixture::check_fig7_31,
+        ),
+        fig(
+            "fig7_32",
+            "Figure 7.32: The profiles of mean velocity u_A and u_B for size ratio r = 1.15, 1.2, \
+             1.3 when Delta_A = 1.1, m_tA = m_tB = 3, alpha = 1, V_n^2 = V_t^2 = V_tau^2 = 1, and \
+             e_AA = e_BB = 0.95. Ours: u_A, u_B left out where the species' nu < 1e-6. At r = 1.3 \
+             A moves down everywhere: no upward band.",
+            mixture::fig7_32,
+            mixture::check_fig7_32,
         ),
         fig(
             "fig7_33",

@@ -2,68 +2,15 @@
 //! spacings, the sieving histories, the times t* against the spacing, and the history when both
 //! species pass.
 
+use super::family::{
+    Family, HISTORY_DIGITS, M0, R, T_STAR_COLUMNS, end_time, history, history_rows, holdups_a, march,
+    rate_curve, t_star_plot, t_star_row,
+};
+use super::shape::{Profile, beds, end, histories, profile, rates, speeds, spread, tags};
 use super::{
-    DIGITS, Ledger, ZERO_FLOOR, column, common_parameters, err, fail, isotropic, line_plot, model, monotone,
-    scene,
+    DIGITS, Ledger, ZERO_FLOOR, column, common_parameters, fail, isotropic, line_plot, model, monotone, scene,
 };
 use crate::figures::{Fidelity, FigureError, Table};
-use sieve_binary::{DrainEnd, DrainHistory, Model, QuasiSteady};
-use solve::Preset;
-use solve::march::MarchConfig;
-
-/// The size ratio of the one-species-passing figures (Δ_B = Δ_A/r < 1 for Δ_A < 1.222).
-const R: f64 = 1.222;
-/// The initial hold-ups.
-const M0: (f64, f64) = (3.0, 3.0);
-/// The final hold-up of A.
-const M_END: f64 = 0.1;
-/// The t* levels of A (Fig 7.10), then the end.
-const T_STAR_AT: [f64; 5] = [2.5, 2.0, 1.5, 1.0, 0.5];
-/// Significant digits of a history's table: the march controls m(t) to rtol 1e-6, so times
-/// and hold-ups are good to about five digits (a sixth would flip with the solver's noise).
-const HISTORY_DIGITS: usize = 5;
-
-fn march(fidelity: Fidelity) -> MarchConfig {
-    let mut c = MarchConfig::preset(Preset::Default);
-    if fidelity == Fidelity::Quick {
-        c.rtol = 1e-4;
-        c.atol = 1e-6;
-    }
-    c
-}
-
-fn holdups_a(fidelity: Fidelity) -> Vec<f64> {
-    let n = match fidelity {
-        Fidelity::Quick => 4,
-        Fidelity::Full => 30,
-    };
-    (0..n)
-        .map(|k| M0.0 - (M0.0 - M_END) * k as f64 / (n - 1) as f64)
-        .collect()
-}
-
-/// ṁ_A at each m_tA of `ms` (descending), each solve warm from the last (cold where that fails).
-fn rate_curve(
-    id: &'static str,
-    base: &Model,
-    ms: &[f64],
-    ledger: &mut Ledger,
-) -> Result<Vec<f64>, FigureError> {
-    let mut last: Option<QuasiSteady> = None;
-    let mut out = Vec::with_capacity(ms.len());
-    for &m in ms {
-        let at = base.with_holdups(m, M0.1).map_err(err(id))?;
-        let s = match &last {
-            Some(p) => at.solve_near(p).or_else(|_| at.solve()),
-            None => at.solve(),
-        }
-        .map_err(err(id))?;
-        ledger.state(&s);
-        out.push(s.m_dot[0]);
-        last = Some(s);
-    }
-    Ok(out)
-}
 
 const DELTAS: [f64; 3] = [1.05, 1.1, 1.15];
 const FIG7_8_COLUMNS: [&str; 4] = ["m_tA", "m_dotA_d1.05", "m_dotA_d1.10", "m_dotA_d1.15"];
@@ -76,7 +23,8 @@ pub(super) fn fig7_8(fidelity: Fidelity) -> Result<Table, FigureError> {
     let mut cols = Vec::new();
     for d in DELTAS {
         let base = model(id, &scene(R, 0.95, d, isotropic(1.0), M0))?;
-        cols.push(rate_curve(id, &base, &ms, &mut ledger)?);
+        let states = rate_curve(id, &base, &ms, &mut ledger)?;
+        cols.push(states.iter().map(|s| s.m_dot[0]).collect::<Vec<_>>());
     }
     let mut rows: Vec<Vec<f64>> = (0..ms.len())
         .map(|i| std::iter::once(ms[i]).chain(cols.iter().map(|c| c[i])).collect())
@@ -110,39 +58,16 @@ pub(super) fn fig7_8(fidelity: Fidelity) -> Result<Table, FigureError> {
 /// value of mass hold-up m_t, the mass flow rate increases with spacing."
 pub(super) fn check_fig7_8(t: &Table) -> Result<(), FigureError> {
     let id = "fig7_8";
-    let cols: Vec<Vec<f64>> = FIG7_8_COLUMNS[1..]
-        .iter()
-        .map(|c| column(id, t, c).map(|v| v.iter().map(|p| p.1).collect()))
-        .collect::<Result<_, _>>()?;
-    for (k, c) in cols.iter().enumerate() {
-        monotone(id, FIG7_8_COLUMNS[k + 1], c, true)?;
-    }
-    for i in 0..t.rows.len() {
+    let r = rates(id, t)?;
+    for i in 0..r.m.len() {
         monotone(
             id,
-            &format!("m_dot_A across Delta_A at m_tA = {}", t.rows[i][0]),
-            &[cols[0][i], cols[1][i], cols[2][i]],
+            &format!("m_dot_A across Delta_A at m_tA = {}", r.m[i]),
+            &r.row(i),
             true,
         )?;
     }
     Ok(())
-}
-
-/// The history of one scene from M0 to m_tA = M_END with the t* levels of A.
-fn history(
-    id: &'static str,
-    m: &Model,
-    fidelity: Fidelity,
-    ledger: &mut Ledger,
-) -> Result<DrainHistory, FigureError> {
-    let h = m
-        .drain(DrainEnd::HoldupA(M_END), &T_STAR_AT, &[], &march(fidelity))
-        .map_err(err(id))?;
-    if h.stop != sieve_binary::HistoryStop::Reached {
-        return Err(fail(id, format!("the history stopped: {:?}", h.stop)));
-    }
-    ledger.solves += h.solves;
-    Ok(h)
 }
 
 const FIG7_9_COLUMNS: [&str; 7] = [
@@ -164,34 +89,11 @@ pub(super) fn fig7_9(fidelity: Fidelity) -> Result<Table, FigureError> {
         let m = model(id, &scene(R, 0.95, d, isotropic(1.0), M0))?;
         hs.push(history(id, &m, fidelity, &mut ledger)?);
     }
-    // The accepted points of each history, on the union of their times.
-    let mut ts: Vec<f64> = hs.iter().flat_map(|h| h.points.iter().map(|p| p.t)).collect();
-    ts.sort_by(f64::total_cmp);
-    ts.dedup();
-    let n = hs.len();
-    let rows = ts
-        .iter()
-        .map(|&t| {
-            let mut row = vec![f64::NAN; 1 + 2 * n];
-            row[0] = t;
-            for (k, h) in hs.iter().enumerate() {
-                if let Some(p) = h.points.iter().find(|p| p.t == t) {
-                    row[1 + k] = p.m_t[0];
-                    row[1 + n + k] = p.m_dot[0];
-                }
-            }
-            row
-        })
-        .collect();
+    let rows = history_rows(&hs);
     let ends = hs
         .iter()
         .zip(DELTAS)
-        .map(|(h, d)| {
-            format!(
-                "Delta_A = {d}: t*(m_tA = 0.1) = {:.4}",
-                h.points.last().map_or(f64::NAN, |p| p.t)
-            )
-        })
+        .map(|(h, d)| format!("Delta_A = {d}: t*(m_tA = 0.1) = {:.4}", end_time(h)))
         .collect::<Vec<_>>()
         .join("; ");
     let mut parameters = vec![
@@ -224,30 +126,9 @@ pub(super) fn fig7_9(fidelity: Fidelity) -> Result<Table, FigureError> {
 /// sooner.
 pub(super) fn check_fig7_9(t: &Table) -> Result<(), FigureError> {
     let id = "fig7_9";
-    let mut ends = Vec::new();
-    for k in 0..3 {
-        let m = column(id, t, FIG7_9_COLUMNS[1 + k])?;
-        let r = column(id, t, FIG7_9_COLUMNS[4 + k])?;
-        monotone(
-            id,
-            FIG7_9_COLUMNS[1 + k],
-            &m.iter().map(|p| p.1).collect::<Vec<_>>(),
-            false,
-        )?;
-        monotone(
-            id,
-            FIG7_9_COLUMNS[4 + k],
-            &r.iter().map(|p| p.1).collect::<Vec<_>>(),
-            false,
-        )?;
-        ends.push(m.last().map_or(f64::NAN, |p| p.0));
-    }
+    let ends: Vec<f64> = histories(id, t)?.iter().map(|h| end(h)).collect();
     monotone(id, "the time to m_tA = 0.1 across Delta_A", &ends, false)
 }
-
-const FIG7_10_COLUMNS: [&str; 7] = [
-    "Delta_A", "t_mA2.5", "t_mA2.0", "t_mA1.5", "t_mA1.0", "t_mA0.5", "t_mA0.1",
-];
 
 /// Fig 7.10: t* against Δ_A for m_tA = 2.5, 2, 1.5, 1, 0.5, 0.1 from 3.
 pub(super) fn fig7_10(fidelity: Fidelity) -> Result<Table, FigureError> {
@@ -260,11 +141,7 @@ pub(super) fn fig7_10(fidelity: Fidelity) -> Result<Table, FigureError> {
     let mut rows = Vec::new();
     for d in deltas {
         let m = model(id, &scene(R, 0.95, d, isotropic(1.0), M0))?;
-        let h = history(id, &m, fidelity, &mut ledger)?;
-        let mut row = vec![d];
-        row.extend(h.t_star_a.iter().map(|(_, t)| t.unwrap_or(f64::NAN)));
-        row.push(h.points.last().map_or(f64::NAN, |p| p.t));
-        rows.push(row);
+        rows.push(t_star_row(d, &history(id, &m, fidelity, &mut ledger)?));
     }
     let mut parameters = vec![
         ("r", R.to_string()),
@@ -274,26 +151,18 @@ pub(super) fn fig7_10(fidelity: Fidelity) -> Result<Table, FigureError> {
     ];
     parameters.extend(common_parameters());
     parameters.extend(ledger.parameters(id)?);
-    let ys: Vec<(usize, String)> = FIG7_10_COLUMNS[1..]
-        .iter()
-        .enumerate()
-        .map(|(k, c)| (k + 1, c.replace("t_mA", "m_tA = ")))
-        .collect();
+    let mut columns = vec!["Delta_A"];
+    columns.extend(T_STAR_COLUMNS);
     Ok(Table {
         id,
         title: "Time to reach a hold-up of A against the spacing",
         equations: "t* located as events of the march of (7.42)",
         parameters,
-        columns: FIG7_10_COLUMNS.to_vec(),
+        columns,
         rows,
         significant_digits: HISTORY_DIGITS,
         zero_floor: ZERO_FLOOR,
-        plot: Some(crate::plot::PlotSpec {
-            x: 0,
-            ys,
-            x_label: "Delta_A".into(),
-            y_label: "t*".into(),
-        }),
+        plot: t_star_plot("Delta_A"),
     })
 }
 
@@ -303,7 +172,7 @@ pub(super) fn fig7_10(fidelity: Fidelity) -> Result<Table, FigureError> {
 /// slope is steeper over the first interval than over the last.
 pub(super) fn check_fig7_10(t: &Table) -> Result<(), FigureError> {
     let id = "fig7_10";
-    for c in &FIG7_10_COLUMNS[1..] {
+    for c in &T_STAR_COLUMNS {
         let v = column(id, t, c)?;
         monotone(id, c, &v.iter().map(|p| p.1).collect::<Vec<_>>(), false)?;
         let n = v.len();
@@ -405,4 +274,95 @@ pub(super) fn check_fig7_33(t: &Table) -> Result<(), FigureError> {
         ));
     }
     Ok(())
+}
+
+/// Figs 7.11, 7.12: the spacings of Figs 7.8–7.10 at m_tA = 3.
+const SPACING: Family = Family {
+    name: "Delta_A",
+    tag: "d",
+    values: &DELTAS,
+    t_star_full: &DELTAS,
+    t_star_quick: &DELTAS,
+    t_star_accurate: false,
+    scene: |d| scene(R, 0.95, d, isotropic(1.0), M0),
+    fixed: || {
+        vec![
+            ("r", R.to_string()),
+            ("alpha", "1 (isotropic)".into()),
+            ("m_tB", "3 (B cannot pass: Delta_B = Delta_A/r < 1)".into()),
+        ]
+    },
+};
+
+/// Fig 7.11: ν_A, ν_B, w, ν at m_tA = 3 for Δ_A = 1.05, 1.1, 1.15.
+pub(super) fn fig7_11(fidelity: Fidelity) -> Result<Table, FigureError> {
+    SPACING.profiles("fig7_11", "Profiles at m_tA = 3 for three spacings", fidelity)
+}
+
+/// "because of the relatively small changes in Δ_A, the curves are quantitatively
+/// indistinguishable from one another" (while ṁ_A grows 7.5-fold from Δ_A = 1.05 to 1.15, Fig
+/// 7.8): every bed has the three layers ([`super::shape::Profile::layered`]); at every height
+/// of all three beds ν_A, ν_B and ν differ by less than a tenth of the figure's largest ν, and
+/// w by less than 5 % (our reading of "indistinguishable" on the text's axes; ours: 0.041,
+/// 0.036, 0.042 of 0.69, and 2.4 %).
+pub(super) fn check_fig7_11(t: &Table) -> Result<(), FigureError> {
+    let id = "fig7_11";
+    beds(id, t)?;
+    let ps = tags(t, "nuA_")
+        .iter()
+        .map(|g| profile(id, t, g))
+        .collect::<Result<Vec<_>, _>>()?;
+    let scale = ps.iter().map(|p| p.nu_max()).fold(0.0, f64::max);
+    let n = ps.iter().map(|p| p.y.len()).min().unwrap_or(0);
+    for k in 0..n {
+        let at = |f: &dyn Fn(&Profile) -> f64| ps.iter().map(f).collect::<Vec<f64>>();
+        for (what, v) in [
+            ("nu_A", at(&|p| p.nu_a[k])),
+            ("nu_B", at(&|p| p.nu_b[k])),
+            ("nu", at(&|p| p.nu_a[k] + p.nu_b[k])),
+        ] {
+            let d = v.iter().fold(f64::NEG_INFINITY, |m, x| m.max(*x))
+                - v.iter().fold(f64::INFINITY, |m, x| m.min(*x));
+            if !(d < 0.1 * scale) {
+                return Err(fail(
+                    id,
+                    format!("{what} differs by {d} at Y = {} ({v:?})", ps[0].y[k]),
+                ));
+            }
+        }
+        let w = at(&|p| p.w[k]);
+        if !(spread(&w) < 0.05) {
+            return Err(fail(
+                id,
+                format!("w differs by {} at Y = {} ({w:?})", spread(&w), ps[0].y[k]),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Fig 7.12: u_A, u_B at m_tA = 3 for the three spacings.
+pub(super) fn fig7_12(fidelity: Fidelity) -> Result<Table, FigureError> {
+    SPACING.velocities("fig7_12", "Velocities at m_tA = 3 for three spacings", fidelity)
+}
+
+/// "the corresponding mean velocity profiles u_A and u_B with shapes similar to those shown in
+/// Figure 7.7. The both the downward (and upward) velocities increase with increased
+/// spacing": each profile has the shape of Fig 7.7 at m_tA = 3 ([`super::shape::Velocity::falls`]
+/// everywhere, and a band where A rises); the downward speed of A at the mesh, the largest
+/// upward u_A and the largest downward speed of B all grow with Δ_A.
+pub(super) fn check_fig7_12(t: &Table) -> Result<(), FigureError> {
+    let id = "fig7_12";
+    let s = speeds(id, t)?;
+    if !s.up_a.iter().all(|u| *u > 0.0) {
+        return Err(fail(id, format!("the largest upward u_A: {:?}", s.up_a)));
+    }
+    monotone(id, "-u_A at the mesh against Delta_A", &s.down_a, true)?;
+    monotone(id, "the largest upward u_A against Delta_A", &s.up_a, true)?;
+    monotone(
+        id,
+        "the largest downward speed of B against Delta_A",
+        &s.down_b,
+        true,
+    )
 }
