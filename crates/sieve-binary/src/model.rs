@@ -57,7 +57,9 @@ const DILUTION_FACTOR: f64 = 1e-3;
 /// The most steps of one refined shot: a column takes 50–300 at rtol 1e-9.
 const MAX_STEPS: usize = 3_000;
 /// The most steps of one scan shot (rtol 1e-4): 20–60 for a column that holds the hold-ups.
-const MAX_SCAN_STEPS: usize = 1_000;
+/// The columns that need more approach the ultra-dense or runaway edges and fail anyway; at
+/// 1000 they made the first scan of Fig 7.8's cold solve take 4.9 ms, at 300 1.8 ms.
+const MAX_SCAN_STEPS: usize = 300;
 /// The scan's relative tolerance (the sign of the residual needs few digits).
 pub(crate) const SCAN_RTOL: f64 = 1e-4;
 
