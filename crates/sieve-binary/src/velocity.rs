@@ -104,9 +104,10 @@ impl Model {
         };
         let r3 = self.scene().material.r.powi(3);
         'heights: for &y in ys {
-            let Some(n_here) = state_densities(self, &centre, y) else {
+            let Some(here) = self.profile_at(&centre, y) else {
                 continue;
             };
+            let n_here = [here.nu_a, here.nu_b];
             let mut d = [[0.0; 2]; 2];
             let mut e = [[0.0; 2]; 2];
             for j in 0..2 {
@@ -143,19 +144,4 @@ impl Model {
         }
         Ok(out)
     }
-}
-
-/// (ν_A, ν_B) of `state` at height y, `None` above its free surface.
-fn state_densities(model: &Model, state: &QuasiSteady, y: f64) -> Option<[f64; 2]> {
-    let r3 = model.scene().material.r.powi(3);
-    let z = state.base.depth - y;
-    if z < 0.0 {
-        return None;
-    }
-    let st = if z == 0.0 {
-        state.shot.trajectory.ys[0]
-    } else {
-        state.shot.trajectory.where_component(3, z)?.1
-    };
-    Some([st[0].exp(), r3 * st[1].exp()])
 }

@@ -450,10 +450,8 @@ fn model(id: &'static str, s: &Scene) -> Result<Model, FigureError> {
 /// What a figure's states cost and how well they meet their conditions.
 #[derive(Debug, Default, Clone, Copy)]
 struct Ledger {
-    /// Quasi-steady solves (the shots of each are in `shots`).
+    /// Quasi-steady solves.
     solves: usize,
-    /// Residual evaluations (shots) of the solves.
-    shots: usize,
     /// Largest |residual| of a state.
     residual: f64,
 }
@@ -461,7 +459,6 @@ struct Ledger {
 impl Ledger {
     fn state(&mut self, s: &QuasiSteady) {
         self.solves += 1;
-        self.shots += s.evaluations;
         for r in s.base.residuals {
             self.residual = self.residual.max(r.abs());
         }
